@@ -10,11 +10,13 @@
 namespace exomap::server {
 
 class MergeQueue;
+class MapView;
 
 struct ServiceContext {
   core::SessionStore* store = nullptr;  // not owned; outlives the server
   core::MapStore* maps = nullptr;       // not owned; the same SQLite store
   MergeQueue* merges = nullptr;         // not owned; merges run here, never on RPC threads
+  MapView* map_view = nullptr;          // not owned; the snapshot queries are answered from
   ServerConfig config;
   std::atomic<bool> shutting_down{false};  // set on SIGTERM: new uploads are refused
 };

@@ -12,6 +12,13 @@
 
 namespace exomap::core {
 
+// Names of the blobs a map version holds (MapStore version blobs).
+inline constexpr char kLifelongOctreeBlob[] = "lifelong_octree";  // OctoMap .ot, log-odds kept
+inline constexpr char kRemovedOctreeBlob[] = "removed_octree";    // this merge's O_r (.ot)
+inline constexpr char kAddedOctreeBlob[] = "added_octree";        // this merge's O_a (.ot)
+inline constexpr char kElevationBlob[] = "elevation_map";         // terrain::SerializeElevationMap
+inline constexpr char kRoadmapBlob[] = "roadmap";                 // planning::Roadmap::Serialize
+
 // One committed map version, without its poses.
 struct MapVersionInfo {
   int64_t version = 0;

@@ -1,0 +1,20 @@
+#pragma once
+// Builds the snapshot queries use from a committed map version's stored blobs (daemon
+// start, rollback). The merge job builds its snapshots itself from what it just computed.
+
+#include <memory>
+
+#include "core/store/map_store.h"
+#include "core/store/session_store.h"
+#include "server/map_view.h"
+
+namespace exomap::server {
+
+// Loads map version `state.version` (state as MapStore::LoadVersion/LoadHead returns it):
+// its lifelong octree, elevation map and roadmap blobs (absent blobs leave null pointers)
+// and the place clusters from the sessions' labels. Version 0 gives an empty snapshot.
+core::StatusOr<std::shared_ptr<const MapSnapshot>> LoadSnapshot(core::MapStore& maps,
+                                                                core::SessionStore& store,
+                                                                const core::MapState& state);
+
+}  // namespace exomap::server
