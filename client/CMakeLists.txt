@@ -1,6 +1,7 @@
 # exomap_client: session bundles on disk and the C++ client library; `exomap` is the CLI.
-add_library(exomap_client STATIC exomap_client.cc)
+add_library(exomap_client STATIC exomap_client.cc navigation_client.cc exomap_client_maps.cc)
 target_link_libraries(exomap_client PUBLIC
   exomap_core exomap_proto exomap_convert gRPC::grpc++ yaml-cpp nlohmann_json::nlohmann_json)
 add_subdirectory(bundle)
 add_subdirectory(cli)
+add_subdirectory(examples)

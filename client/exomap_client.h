@@ -11,7 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "core/common/status.h"
+#include "core/store/map_store.h"
 #include "core/session/session.h"
 #include "core/store/session_store.h"
 #include "exomap/v1/admin_service.grpc.pb.h"
@@ -23,6 +26,8 @@ namespace exomap::client {
 struct ClientOptions {
   std::chrono::seconds call_timeout{30};     // unary calls
   std::chrono::seconds upload_timeout{1800};  // one whole upload
+  // Rollback, remerge, retraining and exports: they wait for a running merge to end.
+  std::chrono::seconds admin_timeout{1800};
   int64_t max_message_bytes = 64ll << 20;
 };
 
@@ -65,6 +70,38 @@ struct Trajectory {
   std::vector<TrajectoryPose> poses;
 };
 
+// One map version as ListVersions reports it.
+struct MapVersion {
+  core::MapVersionInfo info;  // blob_names stays empty; has_octree says what matters
+  bool has_octree = false;
+};
+
+// What RetrainVocabulary did.
+struct VocabularyRetraining {
+  int64_t words = 0;
+  int64_t training_sessions = 0;
+  int64_t keyframes_reindexed = 0;
+  int64_t keyframes_indexed = 0;
+  double seconds = 0;
+};
+
+// The voxels one merge removed from and added to the map (their centres, map frame).
+struct MapChanges {
+  int64_t version = 0;
+  double resolution = 0;
+  std::vector<Eigen::Vector3f> removed;
+  std::vector<Eigen::Vector3f> added;
+};
+
+// The file formats ExportMap writes.
+enum class MapExportFormat { kOctomapBt, kCloudPly };
+
+// What ExportMap wrote.
+struct ExportedMap {
+  int64_t version = 0;
+  int64_t bytes = 0;
+};
+
 // Called after each keyframe is sent: (keyframes sent, keyframes in total).
 using UploadProgress = std::function<void(int, int)>;
 
@@ -102,6 +139,26 @@ class ExomapClient {
 
   // Returns a merged session's optimised trajectory in the map frame.
   core::StatusOr<Trajectory> GetTrajectory(const std::string& session_id);
+
+  // Returns every map version, oldest first, and the head (0 when the map is empty).
+  core::StatusOr<std::vector<MapVersion>> ListVersions(int64_t* head = nullptr);
+
+  // Makes `to_version` head; the later sessions become rolled_back.
+  core::StatusOr<core::RollbackResult> Rollback(int64_t to_version);
+
+  // Queues a rolled-back or rejected session to be merged again; returns it as queued.
+  core::StatusOr<core::SessionSummary> RemergeSession(const std::string& id);
+
+  // Retrains the vocabulary and re-indexes every keyframe.
+  core::StatusOr<VocabularyRetraining> RetrainVocabulary();
+
+  // Returns the removed and added voxels of a version (0 = head).
+  core::StatusOr<MapChanges> GetChanges(int64_t version = 0);
+
+  // Streams a version's (0 = head) lifelong map into `file` (written whole or not at all:
+  // a temporary file is renamed when the stream ended well).
+  core::StatusOr<ExportedMap> ExportMap(MapExportFormat format, const std::filesystem::path& file,
+                                        int64_t version = 0);
 
   // Asks the standard grpc.health.v1 service; true when SERVING.
   core::StatusOr<bool> IsServing();

@@ -25,6 +25,10 @@ blob_cache_bytes: 268435456
 # running after it are cancelled and store nothing. Default 10.
 shutdown_grace_seconds: 10
 
+# PlanPath stops searching after this many seconds, or at the call's own deadline when that
+# comes first. Default 2.
+plan_timeout_seconds: 2
+
 # Log level on stderr: trace, debug, info, warn or error. Default info.
 log_level: info
 

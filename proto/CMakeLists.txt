@@ -5,6 +5,8 @@ set(EXOMAP_PROTOS
   exomap/v1/session_service.proto
   exomap/v1/admin_service.proto
   exomap/v1/map_service.proto
+  exomap/v1/navigation.proto
+  exomap/v1/map_export.proto
   grpc/health/v1/health.proto
   grpc/reflection/v1alpha/reflection.proto
 )

@@ -7,10 +7,20 @@ add_library(exomap_server STATIC
   server.cc
   services.cc
   merge_job.cc
+  merge_job_admin.cc
   merge_queue.cc
   handlers/map_handlers.cc
+  handlers/navigation_handlers.cc
+  handlers/watch_map_handler.cc
+  handlers/elevation_map_handler.cc
+  map_view.cc
+  map_layers.cc
+  snapshot_loader.cc
+  place_labels.cc
   handlers/session_handlers.cc
   handlers/upload_session_handler.cc
+  handlers/version_handlers.cc
+  handlers/map_export_handlers.cc
 )
 target_link_libraries(exomap_server PUBLIC
   exomap_core exomap_storage exomap_proto exomap_convert

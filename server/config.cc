@@ -71,6 +71,7 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "max_upload_bytes") s = ReadScalar(v, key, &config->max_upload_bytes);
     else if (key == "blob_cache_bytes") s = ReadScalar(v, key, &config->blob_cache_bytes);
     else if (key == "shutdown_grace_seconds") s = ReadScalar(v, key, &config->shutdown_grace_seconds);
+    else if (key == "plan_timeout_seconds") s = ReadScalar(v, key, &config->plan_timeout_seconds);
     else if (key == "log_level") s = ReadScalar(v, key, &config->log_level);
     else if (key == "upload_limits") s = ReadLimits(v, &config->upload_limits);
     else s = core::InvalidArgument("config " + path + ": unknown key '" + key + "'");
@@ -97,6 +98,9 @@ core::Status ValidateConfig(const ServerConfig& config) {
   if (config.blob_cache_bytes < 0) return core::InvalidArgument("blob_cache_bytes must be >= 0");
   if (config.shutdown_grace_seconds < 0) {
     return core::InvalidArgument("shutdown_grace_seconds must be >= 0");
+  }
+  if (!(config.plan_timeout_seconds > 0) || config.plan_timeout_seconds > 600) {
+    return core::InvalidArgument("plan_timeout_seconds must be in (0, 600]");
   }
   static const std::set<std::string> kLevels = {"trace", "debug", "info", "warn", "error"};
   if (!kLevels.count(config.log_level)) {

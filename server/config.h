@@ -17,6 +17,7 @@ struct ServerConfig {
   int64_t max_upload_bytes = 2048ll << 20;     // one whole session upload
   int64_t blob_cache_bytes = 256ll << 20;      // lazy blob cache bound
   int shutdown_grace_seconds = 10;             // in-flight RPCs get this long on SIGTERM
+  double plan_timeout_seconds = 2.0;           // PlanPath stops by then (or the call's deadline)
   std::string log_level = "info";              // trace, debug, info, warn, error
   core::UploadLimits upload_limits;            // per-upload content limits
 };

@@ -31,25 +31,7 @@ core::StatusOr<std::unique_ptr<MergeJob>> MergeJob::Create(core::SessionStore* s
                                                            core::MapStore* maps,
                                                            const merge::MergeOptions& options) {
   std::unique_ptr<MergeJob> job(new MergeJob(store, maps, options));
-  core::StatusOr<core::MapState> head = maps->LoadHead();
-  if (!head.ok()) return head.status();
-  job->head_ = std::move(head).value();
-  core::StatusOr<std::string> blob = maps->GetMapBlob(kVocabularyBlob);
-  if (blob.status().code() == core::StatusCode::kNotFound) {
-    if (!job->head_.sessions.empty()) {
-      return core::FailedPrecondition("the store holds map version " +
-                                      std::to_string(job->head_.version) +
-                                      " but no vocabulary; the store is inconsistent");
-    }
-    return job;  // nothing merged yet: the first upload trains the vocabulary
-  }
-  if (!blob.ok()) return blob.status();
-  core::StatusOr<recognition::Vocabulary> vocabulary = recognition::Vocabulary::Deserialize(*blob);
-  if (!vocabulary.ok()) return vocabulary.status();
-  EXOMAP_RETURN_IF_ERROR(job->merger_.Rebuild(*store, job->head_, *vocabulary));
-  job->has_vocabulary_ = true;
-  spdlog::info("map version {}: {} sessions, {} keyframes indexed", job->head_.version,
-               job->head_.sessions.size(), job->merger_.indexed_keyframes());
+  EXOMAP_RETURN_IF_ERROR(job->ReloadHead());  // server/merge_job_admin.cc
   return job;
 }
 
@@ -77,6 +59,30 @@ void MergeJob::Reject(const std::string& session_id, const std::string& reason,
   done.reason = reason;
   done.done = true;
   board.Publish(done);
+}
+
+void MergeJob::ReloadLayers() {
+  core::StatusOr<MapLayers> loaded = LoadLayers(*maps_, *store_, head_, layers_.options());
+  if (!loaded.ok()) {
+    spdlog::error("cannot load the layers of map version {} ({}); the next merge rebuilds them",
+                  head_.version, loaded.status().message());
+    MapLayers none;
+    none.version = head_.version;
+    layers_.Reset(std::move(none));
+    return;
+  }
+  layers_.Reset(std::move(loaded).value());
+}
+
+void MergeJob::PublishHead(const std::string& kind, const std::string& session_id,
+                           std::vector<core::planning::Region> changed_regions) {
+  if (map_view_ == nullptr) return;
+  MapEvent event;
+  event.version = head_.version;
+  event.kind = kind;
+  event.session_id = session_id;
+  event.changed_regions = std::move(changed_regions);
+  map_view_->Publish(MakeSnapshot(head_, layers_.head()), std::move(event));
 }
 
 void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
@@ -115,9 +121,23 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
   const merge::MergeDiagnostics& d = result->diagnostics;
   if (!result->accepted) return Reject(session_id, result->reason, board);
 
+  // After a rollback the next number is above head + 1 (numbers are never reused).
+  core::StatusOr<int64_t> next_version = maps_->NextVersionNumber();
+  if (!next_version.ok()) return Reject(session_id, "cannot commit: " + next_version.status().message(), board);
+  result->state.version = *next_version;
+
+  publish("change", 0);
+  LayerUpdateReport layer_report;
+  core::StatusOr<MapLayers> layers =
+      layers_.Compute(*store_, head_, result->state, session_id, &layer_report);
+  if (!layers.ok()) {
+    return Reject(session_id, "cannot update the map's octree and terrain: " + layers.status().message(), board);
+  }
+  if (cancelled) return;
+
   publish("commit", 0);
   core::Status committed = maps_->CommitVersion(result->state, session_id, result->session_state,
-                                                result->session_reason);
+                                                result->session_reason, LayerBlobs(*layers));
   if (!committed.ok()) return Reject(session_id, "cannot commit: " + committed.message(), board);
   for (const std::string& linked : result->linked_sessions) {
     core::Status s = store_->SetSessionState(linked, SessionState::kMerged, "");
@@ -127,6 +147,15 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
     spdlog::error("keyframe index not updated for {}: {}", session_id, s.message());
   }
   head_ = result->state;
+  layers_.Accept(std::move(layers).value());
+  PublishHead("merged", session_id, layer_report.changed_regions);
+  spdlog::info(
+      "map layers of version {}: {} removed / {} added voxels{}, octree {:.2f} s, change "
+      "{:.2f} s, terrain {:.2f} s, roadmap {:.2f} s ({})",
+      head_.version, layer_report.removed_voxels, layer_report.added_voxels,
+      layer_report.replayed ? " (earlier sessions moved: lifelong map re-folded)" : "",
+      layer_report.seconds_octree, layer_report.seconds_change, layer_report.seconds_terrain,
+      layer_report.seconds_roadmap, layer_report.roadmap_repaired ? "repaired" : "built");
 
   spdlog::info(
       "session {} {} into map version {}: {} keyframes, {} candidates, {}/{} registrations "

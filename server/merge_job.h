@@ -11,9 +11,20 @@
 #include "core/merge/map_merger.h"
 #include "core/store/map_store.h"
 #include "core/store/session_store.h"
+#include "server/map_layers.h"
+#include "server/map_view.h"
 #include "server/merge_queue.h"
 
 namespace exomap::server {
+
+// What RetrainVocabulary did.
+struct RetrainResult {
+  int64_t words = 0;                // leaves of the new vocabulary
+  int64_t training_sessions = 0;    // sessions on head's line whose ORB features trained it
+  int64_t keyframes_reindexed = 0;  // stored keyframes whose BoW vector was recomputed
+  int64_t keyframes_indexed = 0;    // keyframes in the merge index afterwards
+  double seconds = 0;
+};
 
 class MergeJob {
  public:
@@ -30,6 +41,24 @@ class MergeJob {
   // the next start, when `cancelled` is set between stages.
   void Run(const std::string& session_id, ProgressBoard& board, const std::atomic<bool>& cancelled);
 
+  // Reloads the head state and the stored vocabulary and rebuilds the keyframe index, as
+  // Create does (after a rollback). Call on the merge worker (MergeQueue::RunExclusive).
+  core::Status ReloadHead();
+
+  // Trains a vocabulary from the ORB features of every session on head's line, recomputes
+  // the BoW vector of every stored keyframe that has ORB features (rolled-back and rejected
+  // sessions too, so a later remerge matches), stores vectors and vocabulary in one
+  // transaction, and rebuilds the index. Call on the merge worker. FailedPrecondition when
+  // nothing is merged.
+  core::StatusOr<RetrainResult> RetrainVocabulary();
+
+  // Where each committed merge publishes its snapshot (and rollback reloads land); may stay
+  // null (tests of the job alone).
+  void set_map_view(MapView* view) { map_view_ = view; }
+
+  // The head state merges build on (the worker's copy).
+  const core::MapState& head() const { return head_; }
+
  private:
   MergeJob(core::SessionStore* store, core::MapStore* maps, core::merge::MergeOptions options)
       : store_(store), maps_(maps), options_(std::move(options)) {}
@@ -38,6 +67,12 @@ class MergeJob {
   core::Status EnsureVocabulary(const std::string& session_id);
   // Records a refused merge: state rejected with the reason, and a final progress event.
   void Reject(const std::string& session_id, const std::string& reason, ProgressBoard& board);
+  // Loads the head version's layers (octrees, elevation, roadmap) from the store; on error
+  // logs it and starts from none, so the next merge rebuilds them from every session.
+  void ReloadLayers();
+  // Publishes the head and its layers on the map view, when there is one.
+  void PublishHead(const std::string& kind, const std::string& session_id,
+                   std::vector<core::planning::Region> changed_regions);
 
   core::SessionStore* store_;
   core::MapStore* maps_;
@@ -45,6 +80,8 @@ class MergeJob {
   core::MapState head_;
   core::merge::MapMerger merger_;
   bool has_vocabulary_ = false;
+  MapLayerBuilder layers_;
+  MapView* map_view_ = nullptr;
 };
 
 }  // namespace exomap::server

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <future>
 
 namespace exomap::server {
 
@@ -37,6 +38,35 @@ bool ProgressBoard::WaitNewer(const std::string& session_id, int64_t after_seq,
   *event = entry.event;
   *seq = entry.seq;
   return true;
+}
+
+struct MergeQueue::ExclusiveTask {
+  std::function<core::Status()> run;
+  std::promise<core::Status> done;
+};
+
+core::Status MergeQueue::RunExclusive(std::function<core::Status()> task) {
+  auto entry = std::make_shared<ExclusiveTask>();
+  entry->run = std::move(task);
+  std::future<core::Status> result = entry->done.get_future();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_) return core::Status(core::StatusCode::kUnavailable, "exomapd is shutting down");
+    exclusive_.push_back(entry);
+  }
+  wake_.notify_one();
+  return result.get();
+}
+
+void MergeQueue::RunExclusiveTasks(std::deque<std::shared_ptr<ExclusiveTask>> tasks) {
+  for (const auto& task : tasks) {
+    try {
+      task->done.set_value(task->run());
+    } catch (const std::exception& e) {
+      spdlog::error("administrative task failed with an exception: {}", e.what());
+      task->done.set_value(core::Internal(std::string("internal error: ") + e.what()));
+    }
+  }
 }
 
 MergeQueue::MergeQueue(Job job) : job_(std::move(job)), worker_([this] { Run(); }) {}
@@ -75,13 +105,29 @@ size_t MergeQueue::pending() const {
 void MergeQueue::Run() {
   while (true) {
     std::string session_id;
+    std::deque<std::shared_ptr<ExclusiveTask>> tasks;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (stopping_) return;
-      session_id = queue_.front();
-      queue_.pop_front();
-      running_ = session_id;
+      wake_.wait(lock, [&] { return stopping_ || !queue_.empty() || !exclusive_.empty(); });
+      if (stopping_) {
+        for (const auto& task : exclusive_) {
+          task->done.set_value(
+              core::Status(core::StatusCode::kUnavailable, "exomapd is shutting down"));
+        }
+        exclusive_.clear();
+        return;
+      }
+      if (!exclusive_.empty()) {
+        tasks.swap(exclusive_);
+      } else {
+        session_id = queue_.front();
+        queue_.pop_front();
+        running_ = session_id;
+      }
+    }
+    if (!tasks.empty()) {
+      RunExclusiveTasks(std::move(tasks));
+      continue;
     }
     try {
       job_(session_id, board_, stopping_);

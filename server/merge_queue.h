@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "core/common/status.h"
 #include "core/session/session.h"
 
 namespace exomap::server {
@@ -70,6 +71,12 @@ class MergeQueue {
   // twice) and publishes it as "queued".
   void Enqueue(const std::string& session_id);
 
+  // Runs `task` on the worker thread between two merges (before any queued merge) and
+  // returns its status; the caller blocks until then. Rollback, remerge and retraining use
+  // it so that they never overlap a merge. kUnavailable when the queue is stopping or
+  // stopped; a task that throws returns kInternal.
+  core::Status RunExclusive(std::function<core::Status()> task);
+
   // Stops the worker: the running job is asked to stop at its next stage boundary; queued
   // sessions stay unmerged in the store and are queued again at the next start.
   void Stop();
@@ -80,13 +87,17 @@ class MergeQueue {
   ProgressBoard& board() { return board_; }
 
  private:
+  struct ExclusiveTask;
   void Run();
+  // Runs the queued exclusive tasks; called by the worker without holding mutex_.
+  void RunExclusiveTasks(std::deque<std::shared_ptr<ExclusiveTask>> tasks);
 
   Job job_;
   ProgressBoard board_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::string> queue_;
+  std::deque<std::shared_ptr<ExclusiveTask>> exclusive_;  // run before the next merge
   std::string running_;
   std::atomic<bool> stopping_{false};
   std::thread worker_;

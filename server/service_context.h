@@ -10,6 +10,7 @@
 namespace exomap::server {
 
 class MergeQueue;
+class MergeJob;
 class MapView;
 
 struct ServiceContext {
@@ -17,6 +18,7 @@ struct ServiceContext {
   core::MapStore* maps = nullptr;       // not owned; the same SQLite store
   MergeQueue* merges = nullptr;         // not owned; merges run here, never on RPC threads
   MapView* map_view = nullptr;          // not owned; the snapshot queries are answered from
+  MergeJob* merge_job = nullptr;        // not owned; touch only inside merges->RunExclusive
   ServerConfig config;
   std::atomic<bool> shutting_down{false};  // set on SIGTERM: new uploads are refused
 };

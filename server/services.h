@@ -30,6 +30,15 @@ class AdminServiceImpl final : public v1::AdminService::Service {
                             v1::ListSessionsResponse* response) override;
   grpc::Status DeleteSession(grpc::ServerContext* rpc, const v1::DeleteSessionRequest* request,
                              v1::DeleteSessionResponse* response) override;
+  grpc::Status ListVersions(grpc::ServerContext* rpc, const v1::ListVersionsRequest* request,
+                            v1::ListVersionsResponse* response) override;
+  grpc::Status Rollback(grpc::ServerContext* rpc, const v1::RollbackRequest* request,
+                        v1::RollbackResponse* response) override;
+  grpc::Status RemergeSession(grpc::ServerContext* rpc, const v1::RemergeSessionRequest* request,
+                              v1::RemergeSessionResponse* response) override;
+  grpc::Status RetrainVocabulary(grpc::ServerContext* rpc,
+                                 const v1::RetrainVocabularyRequest* request,
+                                 v1::RetrainVocabularyResponse* response) override;
 
  private:
   ServiceContext& ctx_;
@@ -40,6 +49,16 @@ class MapServiceImpl final : public v1::MapService::Service {
   explicit MapServiceImpl(ServiceContext& ctx) : ctx_(ctx) {}
   grpc::Status GetTrajectory(grpc::ServerContext* rpc, const v1::GetTrajectoryRequest* request,
                              v1::GetTrajectoryResponse* response) override;
+  grpc::Status PlanPath(grpc::ServerContext* rpc, const v1::PlanPathRequest* request,
+                        v1::PlanPathResponse* response) override;
+  grpc::Status WatchMap(grpc::ServerContext* rpc, const v1::WatchMapRequest* request,
+                        grpc::ServerWriter<v1::MapEvent>* writer) override;
+  grpc::Status GetElevationMap(grpc::ServerContext* rpc, const v1::GetElevationMapRequest* request,
+                               v1::GetElevationMapResponse* response) override;
+  grpc::Status GetChanges(grpc::ServerContext* rpc, const v1::GetChangesRequest* request,
+                          v1::GetChangesResponse* response) override;
+  grpc::Status ExportMap(grpc::ServerContext* rpc, const v1::ExportMapRequest* request,
+                         grpc::ServerWriter<v1::MapChunk>* writer) override;
 
  private:
   ServiceContext& ctx_;

@@ -11,5 +11,7 @@ add_library(exomap_storage STATIC
   session_rows.cc
   sqlite_db.cc
   sqlite_store.cc
+  version_blob_rows.cc
+  version_history.cc
 )
 target_link_libraries(exomap_storage PUBLIC exomap_core SQLite::SQLite3 OpenSSL::Crypto ZLIB::ZLIB)

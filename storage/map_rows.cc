@@ -1,9 +1,12 @@
 #include "storage/map_rows.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "storage/row_codec.h"
+#include "storage/version_blob_rows.h"
+#include "storage/version_history.h"
 
 namespace exomap::storage {
 namespace {
@@ -54,35 +57,34 @@ Status CheckSessionsStored(Db* db, const MapState& state) {
   return Status::Ok();
 }
 
+// The next version is one more than the last number handed out, which is above the head
+// after a rollback (new versions then branch off the head).
 Status CheckNextVersion(Db* db, int64_t version) {
   StatusOr<int64_t> head = ReadMapHead(db);
   if (!head.ok()) return head.status();
-  if (version != *head + 1) {
-    return core::FailedPrecondition("cannot commit map version " + std::to_string(version) +
-                                    ": the head is version " + std::to_string(*head) +
-                                    ", so the next must be " + std::to_string(*head + 1) +
-                                    " (did another merge commit first?)");
-  }
-  StatusOr<Stmt> stmt = db->Prepare("SELECT 1 FROM map_versions WHERE version = ?");
-  if (!stmt.ok()) return stmt.status();
-  stmt->Bind(1, version);
-  StatusOr<bool> row = stmt->Step();
-  if (!row.ok()) return row.status();
-  if (*row) {
-    return core::FailedPrecondition("map version " + std::to_string(version) +
-                                    " is already stored beyond the head (rolled back?)");
+  StatusOr<int64_t> newest = ReadLastVersionNumber(db);
+  if (!newest.ok()) return newest.status();
+  if (version != *newest + 1) {
+    return core::FailedPrecondition(
+        "cannot commit map version " + std::to_string(version) + ": the head is version " +
+        std::to_string(*head) + " and the last number used is " + std::to_string(*newest) +
+        ", so the next must be " + std::to_string(*newest + 1) + " (did another merge commit "
+        "first?)");
   }
   return Status::Ok();
 }
 
+// The new version's parent is the head it was merged on.
 Status InsertVersionRow(Db* db, const MapState& state, const VersionCommit& commit) {
+  StatusOr<int64_t> head = ReadMapHead(db);
+  if (!head.ok()) return head.status();
   StatusOr<Stmt> stmt = db->Prepare(
       "INSERT INTO map_versions (version, merged_session, created_at_ms, session_count, "
-      "vertex_count) VALUES (?, ?, ?, ?, ?)");
+      "vertex_count, parent) VALUES (?, ?, ?, ?, ?, ?)");
   if (!stmt.ok()) return stmt.status();
   stmt->Bind(1, state.version).Bind(2, commit.merged_session).Bind(3, commit.created_at_ms);
   stmt->Bind(4, static_cast<int64_t>(state.sessions.size()));
-  stmt->Bind(5, static_cast<int64_t>(state.poses.size()));
+  stmt->Bind(5, static_cast<int64_t>(state.poses.size())).Bind(6, *head);
   return stmt->Run();
 }
 
@@ -251,6 +253,7 @@ Status WriteMapVersion(Db* db, const MapState& state, const VersionCommit& commi
   EXOMAP_RETURN_IF_ERROR(CheckNextVersion(db, state.version));
   EXOMAP_RETURN_IF_ERROR(CheckSessionsStored(db, state));
   EXOMAP_RETURN_IF_ERROR(InsertVersionRow(db, state, commit));
+  EXOMAP_RETURN_IF_ERROR(RecordVersionNumber(db, state.version));
   EXOMAP_RETURN_IF_ERROR(InsertVersionSessions(db, state));
   EXOMAP_RETURN_IF_ERROR(InsertPoses(db, state));
   EXOMAP_RETURN_IF_ERROR(InsertEdges(db, state));
@@ -282,34 +285,31 @@ StatusOr<MapState> ReadMapVersion(Db* db, int64_t version) {
 }
 
 StatusOr<std::vector<core::MapVersionInfo>> ReadVersionInfos(Db* db) {
+  StatusOr<std::set<int64_t>> line = ReadHeadLine(db);
+  if (!line.ok()) return line.status();
+  StatusOr<std::map<int64_t, std::vector<std::string>>> blobs = ReadVersionBlobNames(db);
+  if (!blobs.ok()) return blobs.status();
   StatusOr<Stmt> stmt = db->Prepare(
-      "SELECT v.version, merged_session, created_at_ms, session_count, vertex_count, "
+      "SELECT v.version, parent, merged_session, created_at_ms, session_count, vertex_count, "
       "v.version = h.version FROM map_versions v, map_head h WHERE h.id = 1 ORDER BY v.version");
   if (!stmt.ok()) return stmt.status();
   std::vector<core::MapVersionInfo> out;
   Status read = stmt->ForEachRow([&](const Stmt& r) {
-    out.push_back({r.Int(0), r.Text(1), r.Int(2), r.Int(3), r.Int(4), r.Int(5) != 0});
+    core::MapVersionInfo info;
+    info.version = r.Int(0);
+    info.parent = r.Int(1);
+    info.merged_session = r.Text(2);
+    info.created_at_ms = r.Int(3);
+    info.session_count = r.Int(4);
+    info.vertex_count = r.Int(5);
+    info.is_head = r.Int(6) != 0;
+    info.active = line->count(info.version) > 0;
+    if (auto it = blobs->find(info.version); it != blobs->end()) info.blob_names = it->second;
+    out.push_back(std::move(info));
     return Status::Ok();
   });
   if (!read.ok()) return read;
   return out;
-}
-
-Status CheckSessionNotInMap(Db* db, const std::string& id) {
-  StatusOr<Stmt> stmt = db->Prepare(
-      "SELECT min(version), max(version), count(*) FROM (SELECT version FROM version_sessions "
-      "WHERE session_id = ?1 UNION SELECT version FROM map_versions WHERE merged_session = ?1)");
-  if (!stmt.ok()) return stmt.status();
-  stmt->Bind(1, id);
-  StatusOr<bool> row = stmt->Step();
-  if (!row.ok()) return row.status();
-  if (!*row || stmt->Int(2) == 0) return Status::Ok();
-  const std::string first = std::to_string(stmt->Int(0));
-  const std::string last = std::to_string(stmt->Int(1));
-  return core::FailedPrecondition("session " + id + " is part of map version" +
-                                  (first == last ? " " + first : "s " + first + ".." + last) +
-                                  "; roll the map back to a version before " + first +
-                                  " first, then delete it");
 }
 
 }  // namespace exomap::storage

@@ -27,8 +27,8 @@ struct VersionCommit {
   int64_t created_at_ms = 0;
 };
 
-// Writes `state` as a new version in the caller's transaction: kFailedPrecondition unless
-// state.version is head + 1; kNotFound when a session or vertex it names is not stored. On
+// Writes `state` as a new version, child of the current head, in the caller's transaction:
+// kFailedPrecondition unless state.version is one more than the last number handed out; kNotFound when a session or vertex it names is not stored. On
 // success the merged session has its new state and reason and head is state.version.
 core::Status WriteMapVersion(Db* db, const core::MapState& state, const VersionCommit& commit);
 
@@ -38,11 +38,8 @@ core::StatusOr<int64_t> ReadMapHead(Db* db);
 // Returns one committed version's state; kNotFound when there is no such version.
 core::StatusOr<core::MapState> ReadMapVersion(Db* db, int64_t version);
 
-// Returns every committed version in order, is_head set on the head.
+// Returns every committed version in order: parent, is_head, active (on head's line) and
+// blob names set.
 core::StatusOr<std::vector<core::MapVersionInfo>> ReadVersionInfos(Db* db);
-
-// kFailedPrecondition (naming the versions and what to do) when a committed version holds
-// session `id`; OK otherwise.
-core::Status CheckSessionNotInMap(Db* db, const std::string& id);
 
 }  // namespace exomap::storage

@@ -157,7 +157,36 @@ CREATE TABLE map_blobs (
 );
 )sql";
 
-constexpr const char* kMigrations[] = {kMigration1, kMigration2, kMigration3};
+// Migration 4: version history and version blobs. A version records the head it was merged
+// on (parent), so that after a rollback new versions branch off and the abandoned ones stay
+// readable; versions committed before this migration were each merged on the one before.
+// version_blobs holds each version's octrees, elevation map and roadmap (core/store/
+// map_store.h names them), zlib-compressed with the size and SHA-256 of the original bytes.
+// version_counter keeps the last number handed out, so numbers of deleted (abandoned)
+// versions are never reused.
+constexpr const char* kMigration4 = R"sql(
+ALTER TABLE map_versions ADD COLUMN parent INTEGER NOT NULL DEFAULT 0
+  CHECK (parent >= 0 AND parent < version);
+UPDATE map_versions SET parent = version - 1;
+CREATE INDEX map_versions_by_parent ON map_versions (parent);
+CREATE TABLE version_counter (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  last_version INTEGER NOT NULL
+);
+INSERT INTO version_counter (id, last_version)
+  SELECT 1, coalesce(max(version), 0) FROM map_versions;
+CREATE TABLE version_blobs (
+  version INTEGER NOT NULL REFERENCES map_versions(version) ON DELETE CASCADE,
+  name TEXT NOT NULL CHECK (length(name) > 0),
+  codec TEXT NOT NULL CHECK (codec IN ('raw', 'zlib')),
+  size INTEGER NOT NULL,
+  sha256 TEXT NOT NULL,
+  data BLOB NOT NULL,
+  PRIMARY KEY (version, name)
+);
+)sql";
+
+constexpr const char* kMigrations[] = {kMigration1, kMigration2, kMigration3, kMigration4};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kLatestSchemaVersion);
 
 int64_t NowMs() {

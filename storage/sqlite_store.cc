@@ -4,6 +4,7 @@
 #include <charconv>
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <mutex>
 #include <vector>
 
@@ -15,6 +16,8 @@
 #include "storage/migrations.h"
 #include "storage/session_rows.h"
 #include "storage/sqlite_db.h"
+#include "storage/version_blob_rows.h"
+#include "storage/version_history.h"
 
 namespace exomap::storage {
 namespace {
@@ -138,9 +141,25 @@ class SqliteStoreImpl : public SqliteStore {
     });
   }
   Status CommitVersion(const core::MapState& state, const std::string& merged_session,
-                       core::SessionState merged_session_state, const std::string& reason) override;
+                       core::SessionState merged_session_state, const std::string& reason,
+                       const std::map<std::string, std::string>& blobs) override;
+  StatusOr<int64_t> NextVersionNumber() override {
+    StatusOr<int64_t> newest = WithReader([&](Db* db) { return ReadLastVersionNumber(db); });
+    if (!newest.ok()) return newest.status();
+    return *newest + 1;
+  }
+  StatusOr<std::string> GetVersionBlob(int64_t version, const std::string& name) override {
+    return WithReader([&](Db* db) { return ReadVersionBlob(db, version, name); });
+  }
+  StatusOr<core::RollbackResult> Rollback(int64_t to_version) override;
+  Status ReplaceVocabulary(const std::string& name, const std::string& vocabulary,
+                           const std::vector<core::KeyframeBowBlob>& bows) override;
   StatusOr<std::vector<core::MapVersionInfo>> ListVersions() override {
-    return WithReader([&](Db* db) { return ReadVersionInfos(db); });
+    return WithReader([&](Db* db) -> StatusOr<std::vector<core::MapVersionInfo>> {
+      Transaction snapshot(db, "BEGIN");  // head, history and blob names from one snapshot
+      if (!snapshot.status().ok()) return snapshot.status();
+      return ReadVersionInfos(db);
+    });
   }
   StatusOr<std::string> GetMapBlob(const std::string& name) override {
     return WithReader([&](Db* db) { return ReadMapBlob(db, name); });
@@ -247,7 +266,9 @@ Status SqliteStoreImpl::DeleteSession(const std::string& id) {
     std::lock_guard<std::mutex> lock(write_mutex_);
     Transaction txn(&writer_);
     EXOMAP_RETURN_IF_ERROR(txn.status());
-    EXOMAP_RETURN_IF_ERROR(CheckSessionNotInMap(&writer_, id));
+    EXOMAP_RETURN_IF_ERROR(CheckSessionNotOnHeadLine(&writer_, id));
+    StatusOr<int64_t> abandoned = DeleteVersionsHolding(&writer_, id);
+    if (!abandoned.ok()) return abandoned.status();
     StatusOr<Stmt> stmt = writer_.Prepare("DELETE FROM sessions WHERE id = ?");
     if (!stmt.ok()) return stmt.status();
     stmt->Bind(1, id);
@@ -329,14 +350,65 @@ StatusOr<core::MapState> SqliteStoreImpl::LoadHead() {
 Status SqliteStoreImpl::CommitVersion(const core::MapState& state,
                                       const std::string& merged_session,
                                       core::SessionState merged_session_state,
-                                      const std::string& reason) {
+                                      const std::string& reason,
+                                      const std::map<std::string, std::string>& blobs) {
   EXOMAP_RETURN_IF_ERROR(ValidateMapState(state, merged_session));
+  StatusOr<std::vector<EncodedVersionBlob>> encoded = EncodeVersionBlobs(blobs);  // unlocked
+  if (!encoded.ok()) return encoded.status();
   const VersionCommit commit{merged_session, merged_session_state, reason, NowMs()};
   std::lock_guard<std::mutex> lock(write_mutex_);
   Transaction txn(&writer_);
   EXOMAP_RETURN_IF_ERROR(txn.status());
   EXOMAP_RETURN_IF_ERROR(WriteMapVersion(&writer_, state, commit));
+  EXOMAP_RETURN_IF_ERROR(InsertVersionBlobs(&writer_, state.version, *encoded));
   return txn.Commit();
+}
+
+StatusOr<core::RollbackResult> SqliteStoreImpl::Rollback(int64_t to_version) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  Transaction txn(&writer_);
+  EXOMAP_RETURN_IF_ERROR(txn.status());
+  StatusOr<core::RollbackResult> result = RollbackRows(&writer_, to_version);
+  if (!result.ok()) return result.status();
+  EXOMAP_RETURN_IF_ERROR(txn.Commit());
+  return result;
+}
+
+Status SqliteStoreImpl::ReplaceVocabulary(const std::string& name, const std::string& vocabulary,
+                                          const std::vector<core::KeyframeBowBlob>& bows) {
+  std::vector<EncodedBlob> encoded;  // views bows' bytes, which outlive it
+  encoded.reserve(bows.size());
+  for (const core::KeyframeBowBlob& bow : bows) {
+    StatusOr<EncodedBlob> blob = EncodeBlob(bow.vertex_id, BlobKind::kBowVector, bow.bytes);
+    if (!blob.ok()) return blob.status();
+    encoded.push_back(std::move(blob).value());
+  }
+  {
+    std::lock_guard<std::mutex> lock(write_mutex_);
+    Transaction txn(&writer_);
+    EXOMAP_RETURN_IF_ERROR(txn.status());
+    EXOMAP_RETURN_IF_ERROR(UpsertMapBlob(&writer_, name, vocabulary));
+    std::map<std::string, int64_t> byte_deltas;
+    for (size_t i = 0; i < bows.size(); ++i) {
+      StatusOr<bool> exists = VertexExists(&writer_, bows[i].session_id, bows[i].vertex_id);
+      if (!exists.ok()) return exists.status();
+      if (!*exists) {
+        return core::NotFound("session '" + bows[i].session_id + "' has no vertex " +
+                              std::to_string(bows[i].vertex_id));
+      }
+      StatusOr<int64_t> delta = UpsertBlob(&writer_, bows[i].session_id, encoded[i]);
+      if (!delta.ok()) return delta.status();
+      byte_deltas[bows[i].session_id] += *delta;
+    }
+    for (const auto& [session, delta] : byte_deltas) {
+      EXOMAP_RETURN_IF_ERROR(AddBlobBytes(&writer_, session, delta));
+    }
+    EXOMAP_RETURN_IF_ERROR(txn.Commit());
+  }
+  for (const core::KeyframeBowBlob& bow : bows) {
+    cache_.Erase(BlobKey(bow.session_id, bow.vertex_id, BlobKind::kBowVector));
+  }
+  return Status::Ok();
 }
 
 StoreStats SqliteStoreImpl::stats() const {

@@ -31,8 +31,9 @@ struct StoreStats {
   int64_t db_pages_read = 0;  // database pages SQLite read from disk on all connections
 };
 
-// DeleteSession refuses (kFailedPrecondition, naming the versions) a session that a committed
-// map version holds, instead of deleting it: roll the map back before deleting.
+// DeleteSession refuses (kFailedPrecondition, naming the versions and the version to roll
+// back to) a session that a version on head's line holds. A session only abandoned versions
+// hold (rolled back) is deleted together with those versions; the map at head is unchanged.
 class SqliteStore : public core::SessionStore, public core::MapStore {
  public:
   // Opens (creating if needed) the database at `path` and migrates it to the newest schema.

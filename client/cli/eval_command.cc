@@ -1,13 +1,19 @@
 #include "client/cli/eval_command.h"
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/change/change_detection.h"
+#include "core/eval/change_metrics.h"
+#include "core/eval/map_metrics.h"
 #include "core/eval/trajectory_metrics.h"
+#include "core/io/ply.h"
 #include "core/io/tum.h"
 
 namespace exomap::client {
@@ -126,6 +132,152 @@ void PrintText(const core::TrajectoryEvalResult& r, const EvalTrajectoryArgs& ar
   PrintMetrics(r.overall, args.segment, out);
 }
 
+// ---- eval changes / eval map ----
+
+nlohmann::json ScoresJson(const core::ChangeScores& s) {
+  return {{"precision", s.precision},
+          {"recall", s.recall},
+          {"f_score", s.f_score},
+          {"chamfer", std::isnan(s.chamfer) ? nlohmann::json() : nlohmann::json(s.chamfer)},
+          {"detected", s.detected},
+          {"outside_region", s.outside_region},
+          {"true_positives", s.true_positives},
+          {"ground_truth", s.ground_truth},
+          {"recalled", s.recalled}};
+}
+
+std::string Percent(double v) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(1) << 100 * v << " %";
+  return out.str();
+}
+
+void PrintScores(const char* name, const core::ChangeScores& s, std::ostream& out) {
+  out << "  " << std::left << std::setw(8) << name << " precision " << Percent(s.precision)
+      << "  recall " << Percent(s.recall) << "  F " << Percent(s.f_score) << "  Chamfer "
+      << Metres(s.chamfer) << " m  (" << s.detected << " detected in region, " << s.outside_region
+      << " outside; " << s.ground_truth << " ground-truth points)\n";
+}
+
+// Points of a PLY file; errors name the file.
+core::StatusOr<std::vector<Eigen::Vector3f>> ReadPoints(const std::filesystem::path& path) {
+  auto cloud = core::ReadPly(path);
+  if (!cloud.ok()) return cloud.status();
+  return std::move(cloud->points);
+}
+
+// Map points: a .ply's points, or the occupied voxel centres of a .ot/.bt octree.
+core::StatusOr<std::vector<Eigen::Vector3f>> ReadMapPoints(const std::filesystem::path& path) {
+  const std::string ext = path.extension().string();
+  if (ext != ".ot" && ext != ".bt") return ReadPoints(path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return core::NotFound("cannot open " + path.string());
+  std::unique_ptr<octomap::OcTree> tree;
+  if (ext == ".bt") {
+    tree = std::make_unique<octomap::OcTree>(0.05);
+    if (!tree->readBinary(in)) return core::InvalidArgument(path.string() + " is not a .bt octree");
+  } else {
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    auto parsed = core::change::DeserializeOctree(bytes);
+    if (!parsed.ok())
+      return core::InvalidArgument(path.string() + ": " + parsed.status().message());
+    tree = std::move(parsed).value();
+  }
+  return core::change::OccupiedVoxelCenters(*tree);
+}
+
+}  // namespace
+
+int RunEvalChanges(const EvalChangesArgs& args, std::ostream& out, std::ostream& err) {
+  const std::filesystem::path dir(args.detected);
+  auto added = ReadPoints(dir / "added.ply");
+  if (!added.ok()) return Fail(added.status(), err);
+  auto removed = ReadPoints(dir / "removed.ply");
+  if (!removed.ok()) return Fail(removed.status(), err);
+  auto gt = core::ReadPly(args.gt);
+  if (!gt.ok()) return Fail(gt.status(), err);
+  if (args.reverse) {
+    for (auto& label : gt->labels) {
+      if (label == core::kGroundTruthAdded || label == core::kGroundTruthRemoved)
+        label = core::kGroundTruthAdded + core::kGroundTruthRemoved - label;
+    }
+  }
+  core::ChangeEvalOptions options{.threshold = args.threshold, .region_margin = args.region_margin};
+  auto r = core::EvaluateChanges(*added, *removed, gt->points, gt->labels, options);
+  if (!r.ok()) return Fail(r.status(), err);
+  if (args.json) {
+    out << nlohmann::json{{"threshold", args.threshold},
+                          {"region_margin", args.region_margin},
+                          {"all", ScoresJson(r->all)},
+                          {"added", ScoresJson(r->added)},
+                          {"removed", ScoresJson(r->removed)}}
+               .dump(2)
+        << "\n";
+    return 0;
+  }
+  out << "change detection, threshold " << args.threshold << " m, region " << args.region_margin
+      << " m around ground-truth changes:\n";
+  PrintScores("all", r->all, out);
+  PrintScores("added", r->added, out);
+  PrintScores("removed", r->removed, out);
+  return 0;
+}
+
+int RunEvalMap(const EvalMapArgs& args, std::ostream& out, std::ostream& err) {
+  auto map = ReadMapPoints(args.map);
+  if (!map.ok()) return Fail(map.status(), err);
+  auto gt = ReadPoints(args.gt);
+  if (!gt.ok()) return Fail(gt.status(), err);
+  auto q = core::EvaluateMap(*map, *gt);
+  if (!q.ok()) return Fail(q.status(), err);
+  if (args.json) {
+    out << nlohmann::json{{"points", q->points},
+                          {"mean", q->mean},
+                          {"median", q->median},
+                          {"max", q->max},
+                          {"p90", q->p90}}
+               .dump(2)
+        << "\n";
+  } else {
+    out << "point-to-point distance over " << q->points << " map points [m]: mean "
+        << Metres(q->mean) << "  median " << Metres(q->median) << "  max " << Metres(q->max)
+        << "  90% " << Metres(q->p90) << "\n";
+  }
+  return 0;
+}
+
+namespace {
+
+void AddEvalChanges(CLI::App* eval, std::function<int()>* action) {
+  auto args = std::make_shared<EvalChangesArgs>();
+  auto* cmd = eval->add_subcommand(
+      "changes", "Precision, recall, F-score and Chamfer of detected changes (paper Table II)");
+  cmd->add_option("--detected", args->detected, "directory holding added.ply and removed.ply")
+      ->required();
+  cmd->add_option("--gt", args->gt, "labelled changes.ply (1 = added, 2 = removed)")->required();
+  cmd->add_flag("--json", args->json, "print the result as JSON");
+  cmd->add_option("--threshold", args->threshold, "association distance, m")->capture_default_str();
+  cmd->add_option("--region-margin", args->region_margin,
+                  "score only detections within this distance of a ground-truth change, m")
+      ->capture_default_str();
+  cmd->add_flag("--reverse", args->reverse,
+                "the detection ran from the changed world back to the earlier one: swap the "
+                "ground truth's added and removed labels");
+  cmd->callback(
+      [args, action] { *action = [args] { return RunEvalChanges(*args, std::cout, std::cerr); }; });
+}
+
+void AddEvalMap(CLI::App* eval, std::function<int()>* action) {
+  auto args = std::make_shared<EvalMapArgs>();
+  auto* cmd = eval->add_subcommand(
+      "map", "Point-to-point distance of a map to a ground-truth scan (paper Table III)");
+  cmd->add_option("--map", args->map, "map points: .ply, or a .ot/.bt octree")->required();
+  cmd->add_option("--gt", args->gt, "ground-truth scan .ply")->required();
+  cmd->add_flag("--json", args->json, "print the result as JSON");
+  cmd->callback(
+      [args, action] { *action = [args] { return RunEvalMap(*args, std::cout, std::cerr); }; });
+}
+
 }  // namespace
 
 int RunEvalTrajectory(const EvalTrajectoryArgs& args, std::ostream& out, std::ostream& err) {
@@ -165,6 +317,8 @@ void AddEvalCommands(CLI::App& app, std::function<int()>* action) {
   traj->callback([args, action] {
     *action = [args] { return RunEvalTrajectory(*args, std::cout, std::cerr); };
   });
+  AddEvalChanges(eval, action);
+  AddEvalMap(eval, action);
 }
 
 }  // namespace exomap::client

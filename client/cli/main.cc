@@ -10,7 +10,9 @@
 #include "client/bundle/bundle.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/cli/eval_command.h"
+#include "client/cli/navigation_commands.h"
 #include "client/cli/session_output.h"
+#include "client/cli/version_commands.h"
 #include "client/exomap_client.h"
 #include "core/io/tum.h"
 
@@ -195,6 +197,8 @@ int main(int argc, char** argv) {
   int (*action)(const Options&) = nullptr;
   std::function<int()> eval_action;
   AddEvalCommands(app, &eval_action);
+  std::function<int()> navigation_action;
+  AddPlanCommand(app, &o.server, &navigation_action);
 
   auto* upload = app.add_subcommand("upload", "Upload a session bundle directory");
   upload->add_option("DIR", o.dir, "session bundle directory")->required()->check(CLI::ExistingDirectory);
@@ -234,6 +238,9 @@ int main(int argc, char** argv) {
   poses->add_option("--session", o.id, "session id")->required();
   poses->add_option("FILE", o.file, "output TUM file")->required();
   poses->callback([&] { action = ExportPoses; });
+  AddExportElevationCommand(*exp, &o.server, &navigation_action);
+  std::function<int()> version_action;
+  AddVersionCommands(app, *sessions, *exp, &o.server, &version_action);
 
   auto* health = app.add_subcommand("health", "Ask exomapd's standard gRPC health service");
   health->callback([&] { action = Health; });
@@ -244,5 +251,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (eval_action) return eval_action();
+  if (navigation_action) return navigation_action();
+  if (version_action) return version_action();
   return action ? action(o) : 2;
 }

@@ -3,3 +3,4 @@ target_sources(exomap_core PRIVATE
   ply.cc
 )
 target_sources(exomap_core PRIVATE tum.cc)
+target_sources(exomap_core PRIVATE pcd.cc)

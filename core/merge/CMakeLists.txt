@@ -1,4 +1,5 @@
 target_sources(exomap_core PRIVATE
+  intra_session_loops.cc
   keyframe_features.cc
   map_merger.cc
   merge_candidates.cc

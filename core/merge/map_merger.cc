@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/merge/intra_session_loops.h"
 #include "core/merge/merge_candidates.h"
 #include "core/merge/merge_graph.h"
 #include "core/recognition/bow_vector.h"
@@ -143,16 +144,33 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   result.pending = std::move(*pending);
   d.seconds.features = SecondsSince(t);
 
+  auto loops = FindIntraSessionLoops(store, *header, result.pending, vocabulary_.num_words(),
+                                     options, &d, progress);
+  if (!loops.ok()) return loops.status();
+
   MapState next;
   next.version = previous.version + 1;
   next.sessions = previous.sessions;
   next.sessions.push_back(session_id);
   if (previous.sessions.empty()) {  // the first session defines the map frame
-    for (const Vertex& v : header->vertices) next.poses[{session_id, v.id}] = v.T_m_b;
+    t = Clock::now();
+    auto graph = OptimiseFirstSession(*header, *loops, options);
+    if (!graph.ok()) return graph.status();
+    d.seconds.pose_graph = SecondsSince(t);
+    d.optimised = !graph->result.termination.empty();
+    d.pose_graph = graph->result;
+    d.seconds.total = SecondsSince(start);
+    if (!graph->accepted) {
+      result.reason = graph->reason;
+      result.session_state = SessionState::kRejected;
+      result.session_reason = graph->reason;
+      return result;
+    }
+    next.poses = std::move(graph->poses);
+    next.inter_session_edges = std::move(*loops);
     result.accepted = true;
     result.state = std::move(next);
     result.session_state = SessionState::kMerged;
-    d.seconds.total = SecondsSince(start);
     if (progress) progress("done", 1.0);
     return result;
   }
@@ -170,12 +188,17 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
                                      options, &d, progress);
   if (!edges.ok()) return edges.status();
   d.seconds.registration = SecondsSince(t) - d.seconds.recognition;  // loading + PnP
+  edges = KeepConsistentEdges(*edges, previous, *header, options.consistency,
+                              &d.edges_inconsistent);
+  if (!edges.ok()) return edges.status();
   for (const InterSessionEdge& e : options.extra_edges) edges->push_back(e);
   d.edges_added = static_cast<int>(edges->size());
   for (const InterSessionEdge& e : *edges) {
     d.total_inliers += e.inliers;
     d.max_inliers = std::max(d.max_inliers, e.inliers);
   }
+  const bool has_inter_session_edges = !edges->empty();
+  edges->insert(edges->end(), loops->begin(), loops->end());
 
   if (progress) progress("optimisation", 0.0);
   t = Clock::now();
@@ -204,7 +227,7 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   if (next.disconnected.count(session_id)) {
     result.session_state = SessionState::kDisconnected;
     result.session_reason =
-        edges->empty() ? DisconnectedReason(d, previous.sessions.size())
+        !has_inter_session_edges ? DisconnectedReason(d, previous.sessions.size())
                        : "linked only to sessions that are themselves not linked to the map";
   } else {
     result.session_state = SessionState::kMerged;

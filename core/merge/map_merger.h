@@ -23,6 +23,45 @@
 
 namespace exomap::core::merge {
 
+// How far a measured relative pose may disagree with a session's own uploaded poses, given
+// the path (s metres) odometry travelled between the two vertices: translation within
+// translation + translation_per_metre * s, rotation within rotation + rotation_per_metre * s.
+struct DriftGate {
+  double translation = 0.3;  // metres
+  double translation_per_metre = 0.1;
+  double rotation = 0.1;  // radians
+  double rotation_per_metre = 0.01;
+
+  // True when the disagreement `d` (odometry⁻¹ · measured) is within the gate after s metres.
+  bool Admits(const Eigen::Isometry3d& d, double s) const;
+};
+
+// Loop proposals within the merged session (paper Sec. III-B, "intra-session"): each
+// keyframe is queried against the session's own earlier keyframes, temporal neighbours
+// skipped, and the best registration becomes a loop edge (Cauchy-robust when
+// PoseGraphOptions::robust_loop) kept in MapState::inter_session_edges with both ends in
+// the session.
+struct IntraSessionLoopOptions {
+  bool enabled = true;
+  int top_k = 3;              // BoW candidates registered per keyframe
+  float min_bow_score = 0;    // candidates scoring below are not registered
+  double min_time_gap_s = 10;  // a candidate is more than this many seconds away...
+  int64_t min_vertex_gap = 10;  // ...and more than this many vertex ids away
+  // A loop must agree with the session's uploaded poses within what odometry can drift
+  // over the path between its vertices; rejects places that merely look alike.
+  DriftGate odometry_gate;
+};
+
+// Pairwise consistency of a merge's registered inter-session edges into one part of the
+// map: two edges p1->q1 and p2->q2 agree when the map's T_p1_p2 and the new session's own
+// T_q1_q2 close the loop p1 q1 q2 p2 within `gate` (s = path between q1 and q2). The edge
+// most others agree with wins and only those agreeing with it are kept, so a cluster of
+// look-alike places does not pull the session away from the true one.
+struct EdgeConsistencyOptions {
+  bool enabled = true;
+  DriftGate gate{0.5, 0.1, 0.15, 0.01};
+};
+
 // How a session is merged. Defaults follow the paper and the stages' own defaults.
 struct MergeOptions {
   FeatureOptions features;  // used when the session's feature blobs are still missing
@@ -34,6 +73,8 @@ struct MergeOptions {
   double covariance_scale = 25.0;
   double min_translation_sigma = 0.02;  // metres
   double min_rotation_sigma = 0.0087;   // radians (0.5 degrees)
+  IntraSessionLoopOptions loops;
+  EdgeConsistencyOptions consistency;  // applies to registered edges, not extra_edges
   PoseGraphOptions pose_graph;
   DisplacementLimits displacement;  // how far earlier sessions may move in one merge
   // Constraints added to this merge as if registration had found them (manual constraints,
@@ -42,9 +83,12 @@ struct MergeOptions {
 };
 
 // Wall-clock seconds per stage of one merge: feature blobs (computed or loaded), BoW
-// queries, registration (blob loading, SIFT matching, PnP), pose-graph build + optimisation.
+// queries against the map, inter-session registration (blob loading, SIFT matching, PnP),
+// intra-session loops (their BoW queries in loop_recognition, their registration in
+// loop_registration), pose-graph build + optimisation.
 struct MergeTimings {
   double features = 0, recognition = 0, registration = 0, pose_graph = 0, total = 0;
+  double loop_recognition = 0, loop_registration = 0;
 };
 
 // What one merge did, for logs, progress displays and benchmarks.
@@ -55,8 +99,16 @@ struct MergeDiagnostics {
   int registrations_attempted = 0;         // candidate pairs registered
   int registrations_accepted = 0;          // pairs that passed registration's checks
   int edges_added = 0;                     // new inter-session edges (best per keyframe, + extra)
+  int edges_inconsistent = 0;              // registered edges dropped by EdgeConsistencyOptions
   int total_inliers = 0, max_inliers = 0;  // over the new edges
   std::map<std::string, int> registration_failures;  // by RegistrationFailureName
+  // Intra-session loop proposals (IntraSessionLoopOptions).
+  int loop_candidates_queried = 0;       // BoW candidates within the session
+  int loop_registrations_attempted = 0;  // candidate pairs registered
+  int loop_registrations_accepted = 0;   // pairs that passed registration's checks
+  int loop_edges_added = 0;              // new loop edges (best per keyframe)
+  int loops_inconsistent = 0;            // accepted registrations refused by the odometry gate
+  std::map<std::string, int> loop_registration_failures;  // by RegistrationFailureName
   bool optimised = false;
   PoseGraphResult pose_graph;
   MergeTimings seconds;

@@ -18,6 +18,8 @@ namespace exomap::core {
 using MapVertexKey = std::pair<std::string, int64_t>;
 
 // A relative pose between keyframes of two sessions, found by place recognition and PnP.
+// When both ends are in the same session it is a loop closure found by the merge
+// (intra-session; optimised as a loop edge and never counted as a link between sessions).
 struct InterSessionEdge {
   std::string from_session;  // the earlier session's keyframe (the candidate, bp)
   int64_t from_vertex = 0;
@@ -27,6 +29,7 @@ struct InterSessionEdge {
   Matrix6d information = Matrix6d::Identity();  // ordered (x, y, z, rx, ry, rz)
   int inliers = 0;
   bool operator==(const InterSessionEdge& other) const = default;
+  bool is_intra_session() const { return from_session == to_session; }
 };
 
 struct MapState {
@@ -34,7 +37,7 @@ struct MapState {
   std::vector<std::string>
       sessions;  // merged sessions in merge order; sessions[0] is the map frame
   std::map<MapVertexKey, Pose> poses;  // T_map_base of every vertex of every merged session
-  std::vector<InterSessionEdge> inter_session_edges;
+  std::vector<InterSessionEdge> inter_session_edges;  // and the merge's intra-session loops
   std::set<std::string> disconnected;  // merged sessions with no chain of edges to sessions[0]
   bool operator==(const MapState& other) const = default;
 };

@@ -91,13 +91,58 @@ Matrix6d InflatedInformation(const Matrix6d& covariance, const MergeOptions& opt
   return 0.5 * (information + information.transpose());
 }
 
+StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
+    SessionStore& store, const SessionHeader& query, int64_t query_vertex,
+    const std::vector<CandidateRef>& candidates, const MergeOptions& options,
+    RegistrationTally* tally) {
+  std::vector<LoadedCandidate> loaded;
+  loaded.reserve(candidates.size());
+  for (const CandidateRef& ref : candidates) {
+    LoadedCandidate c;
+    auto ok = LoadCandidate(store, *ref.header, ref.vertex_id, &c);
+    if (!ok.ok()) return ok.status();
+    if (*ok) loaded.push_back(std::move(c));
+  }
+  tally->candidates += static_cast<int>(loaded.size());
+  if (loaded.empty()) return std::optional<InterSessionEdge>();
+  auto query_features = LoadSift(store, query.id, query_vertex);
+  if (!query_features.ok()) return query_features.status();
+  std::vector<registration::CandidateView> views;
+  for (size_t c = 0; c < loaded.size(); ++c) {
+    views.push_back(
+        {static_cast<int64_t>(c), &loaded[c].features, &loaded[c].depth, loaded[c].camera});
+  }
+  const registration::CandidateSelection selection = registration::SelectBestCandidate(
+      *query_features, PinholeCamera::FromCalibration(query.camera), views, options.registration);
+  for (const registration::RegistrationResult& attempt : selection.attempts) {
+    ++tally->attempted;
+    if (attempt.ok()) {
+      ++tally->accepted;
+    } else {
+      ++tally->failures[registration::RegistrationFailureName(attempt.failure)];
+    }
+  }
+  if (!selection.found()) return std::optional<InterSessionEdge>();
+  const registration::RegistrationResult& best = selection.best();
+  const LoadedCandidate& winner = loaded[selection.best_index];
+  InterSessionEdge edge;
+  edge.from_session = winner.session_id;
+  edge.from_vertex = winner.vertex_id;
+  edge.to_session = query.id;
+  edge.to_vertex = query_vertex;
+  edge.T_from_to = Pose::FromIsometry(best.T_base);
+  edge.information = InflatedInformation(best.covariance_base, options);
+  edge.inliers = best.inliers;
+  return std::optional<InterSessionEdge>(std::move(edge));
+}
+
 StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
     SessionStore& store, const SessionHeader& query, const std::vector<PendingKeyframe>& pending,
     const recognition::KeyframeDatabase& database, const std::vector<std::string>& db_sessions,
     const std::map<std::string, SessionHeader>& headers, const MergeOptions& options,
     MergeDiagnostics* diagnostics, const ProgressCallback& progress) {
   std::vector<InterSessionEdge> edges;
-  const PinholeCamera query_camera = PinholeCamera::FromCalibration(query.camera);
+  RegistrationTally tally;
   const auto filter = recognition::QueryFilter::InterSession(
       static_cast<uint32_t>(db_sessions.size()), /*earlier_only=*/true);
   for (size_t i = 0; i < pending.size(); ++i) {
@@ -108,8 +153,7 @@ StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
     diagnostics->seconds.recognition +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - query_start).count();
     if (!results.ok()) return results.status();
-    std::vector<LoadedCandidate> loaded;
-    loaded.reserve(results->size());
+    std::vector<CandidateRef> candidates;
     for (const recognition::QueryResult& r : *results) {
       if (r.score < options.min_bow_score || r.session_index >= db_sessions.size()) continue;
       ++diagnostics->candidates_queried;
@@ -117,43 +161,16 @@ StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
       if (header == headers.end()) {
         return Internal("no header loaded for indexed session " + db_sessions[r.session_index]);
       }
-      LoadedCandidate c;
-      auto ok = LoadCandidate(store, header->second, r.vertex_id, &c);
-      if (!ok.ok()) return ok.status();
-      if (*ok) loaded.push_back(std::move(c));
+      candidates.push_back({&header->second, r.vertex_id});
     }
-    if (loaded.empty()) continue;
-    auto query_features = LoadSift(store, query.id, kf.vertex_id);
-    if (!query_features.ok()) return query_features.status();
-    std::vector<registration::CandidateView> views;
-    for (size_t c = 0; c < loaded.size(); ++c) {
-      views.push_back(
-          {static_cast<int64_t>(c), &loaded[c].features, &loaded[c].depth, loaded[c].camera});
-    }
-    const registration::CandidateSelection selection = registration::SelectBestCandidate(
-        *query_features, query_camera, views, options.registration);
-    for (const registration::RegistrationResult& attempt : selection.attempts) {
-      ++diagnostics->registrations_attempted;
-      if (attempt.ok()) {
-        ++diagnostics->registrations_accepted;
-      } else {
-        ++diagnostics
-              ->registration_failures[registration::RegistrationFailureName(attempt.failure)];
-      }
-    }
-    if (!selection.found()) continue;
-    const registration::RegistrationResult& best = selection.best();
-    const LoadedCandidate& winner = loaded[selection.best_index];
-    InterSessionEdge edge;
-    edge.from_session = winner.session_id;
-    edge.from_vertex = winner.vertex_id;
-    edge.to_session = query.id;
-    edge.to_vertex = kf.vertex_id;
-    edge.T_from_to = Pose::FromIsometry(best.T_base);
-    edge.information = InflatedInformation(best.covariance_base, options);
-    edge.inliers = best.inliers;
-    edges.push_back(std::move(edge));
+    if (candidates.empty()) continue;
+    auto edge = RegisterBestCandidate(store, query, kf.vertex_id, candidates, options, &tally);
+    if (!edge.ok()) return edge.status();
+    if (*edge) edges.push_back(std::move(**edge));
   }
+  diagnostics->registrations_attempted += tally.attempted;
+  diagnostics->registrations_accepted += tally.accepted;
+  for (const auto& [name, count] : tally.failures) diagnostics->registration_failures[name] += count;
   if (progress) progress("registration", 1.0);
   return edges;
 }

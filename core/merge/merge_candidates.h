@@ -3,6 +3,7 @@
 // registration of each, the best registration per keyframe as an inter-session edge.
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,29 @@ namespace exomap::core::merge {
 // each diagonal entry raised to the options' sigma floors, then inverted. Falls back to the
 // floors alone when the covariance is not finite or not positive definite.
 Matrix6d InflatedInformation(const Matrix6d& covariance, const MergeOptions& options);
+
+// Counts of one kind of registration (inter-session candidates or intra-session loops).
+struct RegistrationTally {
+  int candidates = 0;                  // candidates with both SIFT and depth blobs
+  int attempted = 0;                   // candidate pairs registered
+  int accepted = 0;                    // pairs that passed registration's checks
+  std::map<std::string, int> failures;  // by RegistrationFailureName
+};
+
+// A keyframe to register a query against: its session's header and its vertex id.
+struct CandidateRef {
+  const SessionHeader* header = nullptr;
+  int64_t vertex_id = 0;
+};
+
+// Registers the query vertex against each candidate (SIFT + depth + PnP, blobs loaded for
+// this call only) and returns the accepted registration with most inliers as an edge
+// candidate -> query with inflated information, or nullopt when none was accepted.
+// Candidates without SIFT or depth blobs are skipped; other storage errors are returned.
+StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
+    SessionStore& store, const SessionHeader& query, int64_t query_vertex,
+    const std::vector<CandidateRef>& candidates, const MergeOptions& options,
+    RegistrationTally* tally);
 
 // Registers every pending keyframe of `query` against its top-k BoW candidates among the
 // indexed sessions (`db_sessions[i]` is database session index i, headers by id) and returns

@@ -1,7 +1,10 @@
 #include "core/merge/merge_graph.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
+
+#include "core/merge/intra_session_loops.h"
 
 namespace exomap::core::merge {
 namespace {
@@ -44,6 +47,7 @@ std::map<int, const InterSessionEdge*> ConsensusEdgePerPart(
     const SessionHeader& new_header) {
   std::map<int, std::vector<std::pair<const InterSessionEdge*, Iso>>> by_part;
   for (const InterSessionEdge& e : new_edges) {
+    if (e.is_intra_session()) continue;
     std::optional<Iso> a = ImpliedAlignment(e, index, start, new_header);
     if (a) by_part[old_parts.part_anchor[index.at(e.from_session)]].push_back({&e, *a});
   }
@@ -88,14 +92,18 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
     auto from = index.find(e.from_session);
     auto to = index.find(e.to_session);
     if (from == index.end() || to == index.end() ||
-        (is_new && (to->second != new_index || from->second == new_index))) {
+        (is_new && (to->second != new_index ||
+                    (from->second == new_index) != e.is_intra_session()))) {
       return InvalidArgument("inter-session edge " + e.from_session + "/" +
                              std::to_string(e.from_vertex) + " -> " + e.to_session + "/" +
                              std::to_string(e.to_vertex) +
                              " names a session not in this merge (new edges must go from a merged "
-                             "session to the new one)");
+                             "session, or from the new session itself, to the new one)");
     }
     const VertexKey a{from->second, e.from_vertex}, b{to->second, e.to_vertex};
+    if (e.is_intra_session()) {
+      return graph.AddEdge(a, b, e.T_from_to, e.information, EdgeKind::kLoop);
+    }
     EXOMAP_RETURN_IF_ERROR(
         graph.AddEdge(a, b, e.T_from_to, e.information, EdgeKind::kInterSession));
     links.push_back({a, b});
@@ -169,6 +177,100 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
   }
   for (const auto& [key, pose] : graph.Poses())
     outcome.poses[{sessions[key.session], key.id}] = pose;
+  outcome.accepted = true;
+  return outcome;
+}
+
+StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
+    const std::vector<InterSessionEdge>& edges, const MapState& previous,
+    const SessionHeader& new_header, const EdgeConsistencyOptions& options, int* dropped) {
+  *dropped = 0;
+  if (!options.enabled || edges.size() < 2 || previous.sessions.empty()) return edges;
+  std::map<std::string, int> index;
+  for (size_t i = 0; i < previous.sessions.size(); ++i) index[previous.sessions[i]] = i;
+  std::vector<std::pair<int, int>> links;
+  for (const InterSessionEdge& e : previous.inter_session_edges) {
+    if (!e.is_intra_session() && index.count(e.from_session) && index.count(e.to_session)) {
+      links.push_back({index[e.from_session], index[e.to_session]});
+    }
+  }
+  auto parts = FindConnectedSessions(static_cast<int>(previous.sessions.size()), links, 0);
+  if (!parts.ok()) return parts.status();
+  std::map<int64_t, Iso> own;
+  for (const Vertex& v : new_header.vertices) own[v.id] = v.T_m_b.ToIsometry();
+  const std::map<int64_t, double> path = PathLengths(new_header);
+  // Per edge: its part (-1 when it cannot be checked) and the map pose of its old vertex.
+  const size_t n = edges.size();
+  std::vector<int> part(n, -1);
+  std::vector<Iso> T_map_p(n, Iso::Identity());
+  for (size_t i = 0; i < n; ++i) {
+    const auto s = index.find(edges[i].from_session);
+    const auto p = previous.poses.find({edges[i].from_session, edges[i].from_vertex});
+    if (s == index.end() || p == previous.poses.end() || !own.count(edges[i].to_vertex)) continue;
+    part[i] = parts->part_anchor[s->second];
+    T_map_p[i] = p->second.ToIsometry();
+  }
+  auto agree = [&](size_t i, size_t j) {
+    if (i == j) return true;
+    const InterSessionEdge &a = edges[i], &b = edges[j];
+    const Iso via_map = a.T_from_to.ToIsometry().inverse() * T_map_p[i].inverse() * T_map_p[j] *
+                        b.T_from_to.ToIsometry();
+    const Iso odometry = own.at(a.to_vertex).inverse() * own.at(b.to_vertex);
+    return options.gate.Admits(odometry.inverse() * via_map,
+                               std::abs(path.at(b.to_vertex) - path.at(a.to_vertex)));
+  };
+  std::map<int, size_t> winner;  // per part
+  std::map<int, int> best_votes;
+  for (size_t i = 0; i < n; ++i) {
+    if (part[i] < 0) continue;
+    int votes = 0;
+    for (size_t j = 0; j < n; ++j) votes += part[j] == part[i] && agree(i, j);
+    auto it = best_votes.find(part[i]);
+    if (it == best_votes.end() || votes > it->second ||
+        (votes == it->second && edges[i].inliers > edges[winner[part[i]]].inliers)) {
+      best_votes[part[i]] = votes;
+      winner[part[i]] = i;
+    }
+  }
+  std::vector<InterSessionEdge> kept;
+  for (size_t i = 0; i < n; ++i) {
+    if (part[i] < 0 || agree(winner.at(part[i]), i)) {
+      kept.push_back(edges[i]);
+    } else {
+      ++*dropped;
+    }
+  }
+  return kept;
+}
+
+StatusOr<GraphOutcome> OptimiseFirstSession(const SessionHeader& header,
+                                            const std::vector<InterSessionEdge>& loops,
+                                            const MergeOptions& options) {
+  GraphOutcome outcome;
+  if (loops.empty()) {
+    for (const Vertex& v : header.vertices) outcome.poses[{header.id, v.id}] = v.T_m_b;
+    outcome.accepted = true;
+    return outcome;
+  }
+  PoseGraph graph;
+  EXOMAP_RETURN_IF_ERROR(graph.AddSession(0, header.vertices));
+  EXOMAP_RETURN_IF_ERROR(graph.AddSessionEdges(0, header.edges));
+  for (const InterSessionEdge& e : loops) {
+    if (!e.is_intra_session() || e.from_session != header.id) {
+      return InvalidArgument("a loop edge of the first session joins session " + e.from_session +
+                             " to " + e.to_session);
+    }
+    EXOMAP_RETURN_IF_ERROR(graph.AddEdge({0, e.from_vertex}, {0, e.to_vertex}, e.T_from_to,
+                                         e.information, EdgeKind::kLoop));
+  }
+  EXOMAP_RETURN_IF_ERROR(graph.SetConstant({0, header.vertices.front().id}));
+  auto result = graph.Optimize(options.pose_graph);
+  if (!result.ok()) {
+    outcome.reason = "pose-graph optimisation failed: " + result.status().message();
+    return outcome;
+  }
+  outcome.result = *result;
+  for (const auto& [key, pose] : graph.Poses()) outcome.poses[{header.id, key.id}] = pose;
   outcome.accepted = true;
   return outcome;
 }

@@ -22,12 +22,27 @@ struct GraphOutcome {
 
 // Builds and optimises the graph of `sessions` (previous.sessions then the new one, whose
 // headers are in `headers`), with previous.inter_session_edges plus `new_edges` (all to the
-// new session). Earlier sessions start at previous.poses; a bridged part is moved into the
-// frame of the part it joins; the new session is aligned by its best edge.
+// new session; those with both ends in the new session are its loop edges). Earlier
+// sessions start at previous.poses; a bridged part is moved into the frame of the part it
+// joins; the new session is aligned by the consensus of its inter-session edges.
 StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessions,
                                            const std::map<std::string, SessionHeader>& headers,
                                            const MapState& previous,
                                            const std::vector<InterSessionEdge>& new_edges,
                                            const MergeOptions& options);
+
+// The registered edges of a merge (all from merged sessions to `new_header`'s session) that
+// agree, per part of the map, with the edge most others agree with (EdgeConsistencyOptions),
+// in input order; *dropped counts the others. Edges whose map vertex has no pose are kept.
+StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
+    const std::vector<InterSessionEdge>& edges, const MapState& previous,
+    const SessionHeader& new_header, const EdgeConsistencyOptions& options, int* dropped);
+
+// Optimises the first session alone (its own edges plus `loops`, all within it) with its
+// first vertex held at its uploaded pose, so the map frame stays the session's own frame.
+// Without loops the poses are the uploaded ones and nothing is optimised.
+StatusOr<GraphOutcome> OptimiseFirstSession(const SessionHeader& header,
+                                            const std::vector<InterSessionEdge>& loops,
+                                            const MergeOptions& options);
 
 }  // namespace exomap::core::merge

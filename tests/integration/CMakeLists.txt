@@ -7,6 +7,8 @@ exomap_add_test(integration_daemon_test SOURCES daemon_test.cc LIBS ${daemon_tes
 exomap_add_test(integration_crash_test SOURCES crash_test.cc LIBS ${daemon_test_libs})
 exomap_add_test(integration_malformed_upload_test SOURCES malformed_upload_test.cc
   LIBS ${daemon_test_libs})
-foreach(t integration_daemon_test integration_crash_test integration_malformed_upload_test)
+exomap_add_test(integration_versions_test SOURCES versions_test.cc seeded_store.cc LIBS ${daemon_test_libs})
+foreach(t integration_daemon_test integration_crash_test integration_malformed_upload_test
+    integration_versions_test)
   add_dependencies(${t} exomapd exomap)
 endforeach()

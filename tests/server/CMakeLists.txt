@@ -1,3 +1,9 @@
 exomap_add_test(server_config_test SOURCES config_test.cc LIBS exomap_server)
 exomap_add_test(server_session_convert_test SOURCES convert/session_convert_test.cc
   LIBS exomap_convert exomap_client)
+exomap_add_test(server_navigation_service_test SOURCES navigation_service_test.cc
+  LIBS exomap_server exomap_client)
+exomap_add_test(server_place_labels_test SOURCES place_labels_test.cc LIBS exomap_server)
+exomap_add_test(server_navigation_convert_test SOURCES convert/navigation_convert_test.cc
+  LIBS exomap_convert)
+exomap_add_test(server_merge_queue_test SOURCES merge_queue_test.cc LIBS exomap_server)

@@ -7,3 +7,4 @@ exomap_add_test(storage_session_digest_test SOURCES session_digest_test.cc LIBS 
 exomap_add_test(storage_blob_cache_test SOURCES blob_cache_test.cc LIBS exomap_storage)
 exomap_add_test(storage_blob_codec_test SOURCES blob_codec_test.cc LIBS exomap_storage)
 exomap_add_test(storage_map_store_test SOURCES map_store_test.cc LIBS exomap_storage)
+exomap_add_test(storage_map_history_test SOURCES map_history_test.cc LIBS exomap_storage)

@@ -103,7 +103,7 @@ TEST(MigrationsTest, Schema2DatabaseGainsAnEmptyMapWithDataIntact) {
   }
   auto store = SqliteStore::Open(path);
   ASSERT_TRUE(store.ok()) << store.status().ToString();
-  EXPECT_EQ((*store)->schema_version(), 3);
+  EXPECT_EQ((*store)->schema_version(), kLatestSchemaVersion);
   EXPECT_EQ((*store)->GetSessionHeader(id)->vertices.size(), 2u);
   EXPECT_EQ(**(*store)->GetBlob(id, 7, core::BlobKind::kColor), color);
   auto head = (*store)->LoadHead();
@@ -120,6 +120,40 @@ TEST(MigrationsTest, Schema2DatabaseGainsAnEmptyMapWithDataIntact) {
   ASSERT_TRUE(status.ok()) << status.ToString();
   EXPECT_EQ(*(*store)->LoadHead(), state);
   EXPECT_EQ((*store)->DeleteSession(id).code(), StatusCode::kFailedPrecondition);
+}
+
+// Migration 4 (version history, version blobs) on a schema-3 database with two committed
+// versions: each old version's parent is the one before, both are on head's line, and
+// rollback, numbering and version blobs work on top.
+TEST(MigrationsTest, Schema3VersionsGainParentsAndBlobs) {
+  testing::TempDir dir;
+  const auto path = dir.File("v3.db");
+  const std::string id = testing::SessionId(3);
+  {
+    Db db = OpenRaw(path);
+    ASSERT_TRUE(MigrateTo(&db, 3).ok());
+    WriteSchema1Session(&db, id, "png");
+    ASSERT_TRUE(db.Exec("INSERT INTO map_versions VALUES (1, '" + id + "', 1, 1, 1);"
+                        "INSERT INTO map_versions VALUES (2, '" + id + "', 2, 1, 2);"
+                        "INSERT INTO version_sessions VALUES (1, 0, '" + id + "', 0);"
+                        "INSERT INTO version_sessions VALUES (2, 0, '" + id + "', 0);"
+                        "INSERT INTO vertex_poses VALUES (1, '" + id + "', 7, 1, 2, 3, 0, 0, 0, 1);"
+                        "INSERT INTO vertex_poses VALUES (2, '" + id + "', 7, 1, 2, 4, 0, 0, 0, 1);"
+                        "UPDATE map_head SET version = 2;")
+                    .ok());
+  }
+  auto store = SqliteStore::Open(path);
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  auto versions = (*store)->ListVersions();
+  ASSERT_TRUE(versions.ok()) << versions.status().ToString();
+  ASSERT_EQ(versions->size(), 2u);
+  EXPECT_EQ((*versions)[0].parent, 0);
+  EXPECT_EQ((*versions)[1].parent, 1);
+  EXPECT_TRUE((*versions)[0].active && (*versions)[1].active && (*versions)[1].is_head);
+  EXPECT_EQ(*(*store)->NextVersionNumber(), 3);
+  EXPECT_EQ((*store)->GetVersionBlob(2, "lifelong_octree").status().code(), StatusCode::kNotFound);
+  ASSERT_TRUE((*store)->Rollback(1).ok());
+  EXPECT_EQ((*store)->LoadHead()->poses.at({id, 7}).translation.z(), 3);
 }
 
 TEST(MigrationsTest, NewerDatabaseIsRefusedAndLeftUntouched) {

@@ -1,5 +1,7 @@
 #include "client/cli/eval_command.h"
 
+#include <octomap/OcTree.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -8,6 +10,9 @@
 #include <sstream>
 
 #include <unistd.h>
+
+#include "core/change/change_detection.h"
+#include "core/io/ply.h"
 
 namespace exomap::client {
 namespace {
@@ -67,6 +72,78 @@ TEST(EvalCommandTest, MissingFileAndDisjointTimesExitWithOneAndAMessage) {
   EXPECT_NE(err2.str().find("no estimate pose"), std::string::npos) << err2.str();
   std::filesystem::remove(gt);
   std::filesystem::remove(late);
+}
+
+// ---- eval changes / eval map ----
+
+std::filesystem::path TempDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   (name + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// A 0.4 m square of points at height z, `step` apart, starting at (x0, 0).
+std::vector<Eigen::Vector3f> Square(float x0, float step, float z = 0.5f) {
+  std::vector<Eigen::Vector3f> points;
+  for (float x = 0; x < 0.4f; x += step)
+    for (float y = 0; y < 0.4f; y += step) points.push_back({x0 + x, y, z});
+  return points;
+}
+
+TEST(EvalCommandTest, ChangesScoresDetectionsAndReverseSwapsLabels) {
+  const auto dir = TempDir("eval_changes");
+  // Ground truth: an object removed at x = 0 and added at x = 2.
+  std::vector<Eigen::Vector3f> gt_points = Square(0, 0.01f);
+  std::vector<int32_t> labels(gt_points.size(), 2);
+  for (const auto& p : Square(2, 0.01f)) gt_points.push_back(p), labels.push_back(1);
+  ASSERT_TRUE(core::WritePly(dir / "changes.ply", gt_points, labels).ok());
+  ASSERT_TRUE(core::WritePly(dir / "added.ply", Square(2.025f, 0.05f)).ok());
+  ASSERT_TRUE(core::WritePly(dir / "removed.ply", Square(0.025f, 0.05f)).ok());
+  EvalChangesArgs args{.detected = dir.string(), .gt = (dir / "changes.ply").string(),
+                       .json = true};
+  std::ostringstream out, err;
+  ASSERT_EQ(RunEvalChanges(args, out, err), 0) << err.str();
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_DOUBLE_EQ(j["all"]["precision"].get<double>(), 1.0);
+  EXPECT_GT(j["all"]["recall"].get<double>(), 0.9);
+  EXPECT_LT(j["all"]["chamfer"].get<double>(), 0.03);
+
+  args.reverse = true;  // now the added points sit where the ground truth says "removed"
+  std::ostringstream reversed;
+  ASSERT_EQ(RunEvalChanges(args, reversed, err), 0);
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(reversed.str())["all"]["precision"].get<double>(), 0);
+
+  args.detected = (dir / "missing").string();
+  std::ostringstream missing_err;
+  EXPECT_EQ(RunEvalChanges(args, out, missing_err), 1);
+  EXPECT_NE(missing_err.str().find("added.ply"), std::string::npos) << missing_err.str();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(EvalCommandTest, MapReadsPlyAndOctrees) {
+  const auto dir = TempDir("eval_map");
+  ASSERT_TRUE(core::WritePly(dir / "world.ply", Square(0, 0.01f, 0.0f)).ok());
+  ASSERT_TRUE(core::WritePly(dir / "map.ply", Square(0, 0.05f, 0.03f)).ok());
+  octomap::OcTree tree(0.05);
+  tree.updateNode(0.1, 0.1, 0.01, true);  // voxel centre at z = 0.025
+  {
+    std::ofstream ot(dir / "map.ot", std::ios::binary);
+    ot << core::change::SerializeOctree(tree);
+    std::ofstream bt(dir / "map.bt", std::ios::binary);
+    bt << core::change::ExportBinaryOctree(tree);
+  }
+  for (const char* name : {"map.ply", "map.ot", "map.bt"}) {
+    EvalMapArgs args{.map = (dir / name).string(), .gt = (dir / "world.ply").string(),
+                     .json = true};
+    std::ostringstream out, err;
+    ASSERT_EQ(RunEvalMap(args, out, err), 0) << name << ": " << err.str();
+    const auto j = nlohmann::json::parse(out.str());
+    const double expected = std::string(name) == "map.ply" ? 0.03 : 0.025;
+    EXPECT_NEAR(j["mean"].get<double>(), expected, 1e-3) << name;
+    EXPECT_NEAR(j["p90"].get<double>(), expected, 1e-3) << name;
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

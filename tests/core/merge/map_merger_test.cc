@@ -139,6 +139,10 @@ TEST_F(MergeTest, OverlappingSessionMergesAndMatchesGroundTruth) {
       "%d inliers max; %.2f s (registration %.2f s, pose graph %.3f s)\n",
       d.keyframes, d.candidates_queried, d.registrations_accepted, d.registrations_attempted,
       d.edges_added, d.max_inliers, d.seconds.total, d.seconds.registration, d.seconds.pose_graph);
+  std::printf("intra-session loops: %d candidates, %d/%d registrations accepted, %d loop edges\n",
+              d.loop_candidates_queried, d.loop_registrations_accepted,
+              d.loop_registrations_attempted, d.loop_edges_added);
+  for (const auto& [name, n] : d.loop_registration_failures) std::printf("  %s %d\n", name.c_str(), n);
   ASSERT_TRUE(r.accepted) << r.reason;
   EXPECT_EQ(r.session_state, SessionState::kMerged) << r.session_reason;
   EXPECT_EQ(r.state.version, 2);
@@ -175,6 +179,10 @@ TEST_F(MergeTest, OverlappingSessionMergesAndMatchesGroundTruth) {
     std::printf("inter-session edges: median error %.3f m, max %.3f m; map session ATE %.3f m\n",
                 edge_errors[edge_errors.size() / 2], edge_errors.back(), ate1);
   }
+  // A look-alike place (the walls' textures repeat) registered 3 m off the truth before the
+  // edge-consistency filter; no kept edge may be that far off.
+  ASSERT_FALSE(edge_errors.empty());
+  EXPECT_LT(edge_errors.back(), 0.3);
   std::printf("session 2 ATE: merged %.3f m, raw odometry (true alignment) %.3f m\n", ate, raw);
   EXPECT_LT(ate, 0.06);
   EXPECT_LT(ate, raw);

@@ -65,6 +65,46 @@ inline StatusOr<sim::SessionSimResult> SimulateAndStore(
   return result;
 }
 
+// Simulates a walk with the given session options (camera, seed, name, odometry, loops
+// as set there) and stores it.
+inline StatusOr<sim::SessionSimResult> SimulateAndStoreWith(
+    const sim::World& world, const sim::Renderer& renderer, const sim::WalkSpec& walk,
+    const sim::SessionSimOptions& options, SessionStore* store) {
+  auto base = sim::MakeBaseTrajectory(world, walk, sim::PlanOptions{}, sim::GaitOptions{});
+  if (!base.ok()) return base.status();
+  auto result = sim::SimulateSession(renderer, world, *base, options);
+  if (!result.ok()) return result.status();
+  auto put = store->PutSession(result->session, "digest-" + options.name);
+  if (!put.ok()) return put.status();
+  result->session.keyframes.clear();  // the store has them; keep the test's memory small
+  return result;
+}
+
+// The i-th of an endless family of overlapping walks through the test world's lab (4 to 6
+// waypoints among places all walks share), the same for the same i.
+inline std::vector<Eigen::Vector2d> LabWalk(int i) {
+  static const std::vector<Eigen::Vector2d> places = {
+      {1.0, 1.0}, {3.6, 1.8}, {5.3, 2.0}, {5.0, 4.2}, {1.5, 4.2},
+      {1.0, 2.0}, {2.0, 4.0}, {5.2, 1.2}, {3.0, 4.3}, {1.2, 3.0}};
+  uint64_t state = 0x9E3779B97F4A7C15ull * (i + 1);
+  auto next = [&state](int n) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<int>((state >> 33) % n);
+  };
+  std::vector<Eigen::Vector2d> walk;
+  const int count = 4 + next(3);
+  int last = -1;
+  while (static_cast<int>(walk.size()) < count) {
+    const int k = next(static_cast<int>(places.size()));
+    if (k == last) continue;
+    // Skip a leg shorter than 1.5 m (it adds few keyframes and little overlap).
+    if (last >= 0 && (places[k] - places[last]).norm() < 1.5) continue;
+    walk.push_back(places[k]);
+    last = k;
+  }
+  return walk;
+}
+
 // The true map-frame poses of a simulated session's vertices, in the frame of `map_session`
 // (the first merged session): map_T_base = world_T_map⁻¹ · world_T_base.
 inline std::vector<Eigen::Vector3d> TruePositionsIn(const sim::SessionSimResult& map_session,

@@ -1,0 +1,123 @@
+// ExomapClient's map-version and export calls (AdminService versions, MapService exports).
+
+#include <fstream>
+
+#include "client/exomap_client.h"
+#include "server/convert/session_convert.h"
+
+namespace exomap::client {
+namespace {
+
+std::vector<Eigen::Vector3f> PointsFromXyz(const google::protobuf::RepeatedField<float>& xyz) {
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(xyz.size() / 3);
+  for (int i = 0; i + 2 < xyz.size(); i += 3) points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  return points;
+}
+
+MapVersion FromProto(const v1::MapVersion& v) {
+  MapVersion out;
+  out.info.version = v.version();
+  out.info.parent = v.parent();
+  out.info.merged_session = v.merged_session();
+  out.info.created_at_ms = v.created_at_ms();
+  out.info.session_count = v.session_count();
+  out.info.vertex_count = v.vertex_count();
+  out.info.is_head = v.is_head();
+  out.info.active = v.active();
+  out.has_octree = v.has_octree();
+  return out;
+}
+
+}  // namespace
+
+core::StatusOr<std::vector<MapVersion>> ExomapClient::ListVersions(int64_t* head) {
+  auto context = MakeContext(options_.call_timeout);
+  v1::ListVersionsResponse response;
+  grpc::Status status = admin_->ListVersions(context.get(), v1::ListVersionsRequest(), &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  if (head) *head = response.head();
+  std::vector<MapVersion> versions;
+  for (const v1::MapVersion& v : response.versions()) versions.push_back(FromProto(v));
+  return versions;
+}
+
+core::StatusOr<core::RollbackResult> ExomapClient::Rollback(int64_t to_version) {
+  auto context = MakeContext(options_.admin_timeout);
+  v1::RollbackRequest request;
+  request.set_to_version(to_version);
+  v1::RollbackResponse response;
+  grpc::Status status = admin_->Rollback(context.get(), request, &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  core::RollbackResult result{response.previous_head(), response.head(), {}};
+  for (const std::string& id : response.rolled_back_sessions()) {
+    result.rolled_back_sessions.push_back(id);
+  }
+  return result;
+}
+
+core::StatusOr<core::SessionSummary> ExomapClient::RemergeSession(const std::string& id) {
+  auto context = MakeContext(options_.admin_timeout);
+  v1::RemergeSessionRequest request;
+  request.set_id(id);
+  v1::RemergeSessionResponse response;
+  grpc::Status status = admin_->RemergeSession(context.get(), request, &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  return convert::FromProto(response.session());
+}
+
+core::StatusOr<VocabularyRetraining> ExomapClient::RetrainVocabulary() {
+  auto context = MakeContext(options_.admin_timeout);
+  v1::RetrainVocabularyResponse response;
+  grpc::Status status =
+      admin_->RetrainVocabulary(context.get(), v1::RetrainVocabularyRequest(), &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  return VocabularyRetraining{response.words(), response.training_sessions(),
+                              response.keyframes_reindexed(), response.keyframes_indexed(),
+                              response.seconds()};
+}
+
+core::StatusOr<MapChanges> ExomapClient::GetChanges(int64_t version) {
+  auto context = MakeContext(options_.admin_timeout);
+  v1::GetChangesRequest request;
+  request.set_version(version);
+  v1::GetChangesResponse response;
+  grpc::Status status = maps_->GetChanges(context.get(), request, &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  return MapChanges{response.version(), response.resolution(),
+                    PointsFromXyz(response.removed_xyz()), PointsFromXyz(response.added_xyz())};
+}
+
+core::StatusOr<ExportedMap> ExomapClient::ExportMap(MapExportFormat format,
+                                                    const std::filesystem::path& file,
+                                                    int64_t version) {
+  auto context = MakeContext(options_.admin_timeout);
+  v1::ExportMapRequest request;
+  request.set_format(format == MapExportFormat::kOctomapBt ? v1::EXPORT_FORMAT_OCTOMAP_BT
+                                                           : v1::EXPORT_FORMAT_CLOUD_PLY);
+  request.set_version(version);
+  const std::filesystem::path partial = file.string() + ".partial";
+  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+  if (!out) return core::InvalidArgument("cannot write " + partial.string());
+  auto reader = maps_->ExportMap(context.get(), request);
+  v1::MapChunk chunk;
+  ExportedMap result;
+  while (reader->Read(&chunk)) {
+    result.version = chunk.version();
+    out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
+    result.bytes += static_cast<int64_t>(chunk.data().size());
+  }
+  grpc::Status status = reader->Finish();
+  out.close();
+  std::error_code ec;
+  if (!status.ok() || !out) {
+    std::filesystem::remove(partial, ec);
+    if (!status.ok()) return FromGrpcStatus(status);
+    return core::InvalidArgument("cannot write " + partial.string() + " (disk full?)");
+  }
+  std::filesystem::rename(partial, file, ec);
+  if (ec) return core::InvalidArgument("cannot rename " + partial.string() + ": " + ec.message());
+  return result;
+}
+
+}  // namespace exomap::client

@@ -1,0 +1,220 @@
+#include "client/navigation_client.h"
+
+#include <thread>
+
+#include "client/exomap_client.h"
+#include "server/convert/navigation_convert.h"
+
+namespace exomap::client {
+namespace {
+
+PlanStatus FromProto(v1::PlanStatus status) {
+  switch (status) {
+    case v1::PLAN_STATUS_OK: return PlanStatus::kOk;
+    case v1::PLAN_STATUS_START_NOT_TRAVERSABLE: return PlanStatus::kStartNotTraversable;
+    case v1::PLAN_STATUS_GOAL_NOT_TRAVERSABLE: return PlanStatus::kGoalNotTraversable;
+    case v1::PLAN_STATUS_DISCONNECTED: return PlanStatus::kDisconnected;
+    case v1::PLAN_STATUS_DEADLINE_EXCEEDED: return PlanStatus::kDeadlineExceeded;
+    case v1::PLAN_STATUS_NO_MAP: return PlanStatus::kNoMap;
+    default: return PlanStatus::kNoMap;
+  }
+}
+
+PlanResult FromProto(const v1::PlanPathResponse& r) {
+  PlanResult plan;
+  plan.status = FromProto(r.status());
+  plan.message = r.message();
+  plan.length = r.length();
+  plan.version = r.version();
+  plan.goal = {r.goal().x(), r.goal().y()};
+  for (const v1::Waypoint& w : r.waypoints()) plan.waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
+  plan.places.assign(r.places().begin(), r.places().end());
+  return plan;
+}
+
+MapEvent FromProto(const v1::MapEvent& e) {
+  MapEvent event{e.sequence(), e.version(), e.kind(), e.session_id(), {}};
+  for (const v1::Region& r : e.changed_regions()) {
+    event.changed_regions.push_back({{r.min_x(), r.min_y()}, {r.max_x(), r.max_y()}});
+  }
+  return event;
+}
+
+void SetPoint(const Eigen::Vector2d& p, v1::Point2* out) {
+  out->set_x(p.x());
+  out->set_y(p.y());
+}
+
+// Errors that re-planning on a later map cannot fix.
+bool IsPermanent(const core::Status& status) {
+  return status.code() == core::StatusCode::kInvalidArgument ||
+         status.code() == core::StatusCode::kNotFound ||
+         status.code() == core::StatusCode::kInternal;
+}
+
+std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address, int64_t max_bytes) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(static_cast<int>(max_bytes));
+  args.SetMaxSendMessageSize(static_cast<int>(max_bytes));
+  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+}
+
+}  // namespace
+
+const char* PlanStatusName(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kOk: return "OK";
+    case PlanStatus::kStartNotTraversable: return "START_NOT_TRAVERSABLE";
+    case PlanStatus::kGoalNotTraversable: return "GOAL_NOT_TRAVERSABLE";
+    case PlanStatus::kDisconnected: return "DISCONNECTED";
+    case PlanStatus::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
+    case PlanStatus::kNoMap: return "NO_MAP";
+  }
+  return "UNKNOWN";
+}
+
+void WatchCanceller::Cancel() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  cancelled_ = true;
+  if (context_) context_->TryCancel();
+}
+
+void WatchCanceller::Attach(grpc::ClientContext* context) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  context_ = context;
+  if (cancelled_) context_->TryCancel();
+}
+
+void WatchCanceller::Detach() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  context_ = nullptr;
+}
+
+NavigationClient::NavigationClient(const std::string& address, const NavigationOptions& options)
+    : NavigationClient(MakeChannel(address, options.max_message_bytes), options) {}
+
+NavigationClient::NavigationClient(std::shared_ptr<grpc::Channel> channel,
+                                   const NavigationOptions& options)
+    : options_(options), channel_(std::move(channel)), stub_(v1::MapService::NewStub(channel_)) {}
+
+core::StatusOr<PlanResult> NavigationClient::CallPlan(const v1::PlanPathRequest& request) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + options_.plan_timeout);
+  v1::PlanPathResponse response;
+  grpc::Status status = stub_->PlanPath(&context, request, &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  return FromProto(response);
+}
+
+core::StatusOr<PlanResult> NavigationClient::Plan(const Eigen::Vector2d& start,
+                                                  const Eigen::Vector2d& goal) {
+  v1::PlanPathRequest request;
+  SetPoint(start, request.mutable_start());
+  SetPoint(goal, request.mutable_goal_point());
+  return CallPlan(request);
+}
+
+core::StatusOr<PlanResult> NavigationClient::PlanToLabel(const Eigen::Vector2d& start,
+                                                         const std::string& label) {
+  v1::PlanPathRequest request;
+  SetPoint(start, request.mutable_start());
+  request.set_goal_label(label);
+  return CallPlan(request);
+}
+
+core::StatusOr<PlanResult> NavigationClient::PlanTo(const Eigen::Vector2d& start,
+                                                    const PlanGoal& goal) {
+  return goal.point ? Plan(start, *goal.point) : PlanToLabel(start, goal.label);
+}
+
+core::StatusOr<ElevationResult> NavigationClient::GetElevationMap(
+    const std::optional<Region>& region, int64_t version) {
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + options_.call_timeout);
+  v1::GetElevationMapRequest request;
+  if (region) *request.mutable_region() = convert::ToRegionProto(region->min, region->max);
+  request.set_version(version);
+  v1::GetElevationMapResponse response;
+  grpc::Status status = stub_->GetElevationMap(&context, request, &response);
+  if (!status.ok()) return FromGrpcStatus(status);
+  core::StatusOr<core::terrain::ElevationMap> map = convert::FromProto(response);
+  if (!map.ok()) return map.status();
+  return ElevationResult{response.version(), std::move(map).value()};
+}
+
+core::Status NavigationClient::WatchMap(int64_t after_sequence,
+                                        const std::function<bool(const MapEvent&)>& on_event,
+                                        WatchCanceller* canceller) {
+  grpc::ClientContext context;
+  if (canceller) canceller->Attach(&context);
+  v1::WatchMapRequest request;
+  request.set_after_sequence(after_sequence);
+  auto reader = stub_->WatchMap(&context, request);
+  v1::MapEvent message;
+  bool stopped_by_callback = false;
+  while (reader->Read(&message)) {
+    if (!on_event(FromProto(message))) {
+      stopped_by_callback = true;
+      context.TryCancel();
+      break;
+    }
+  }
+  grpc::Status status = reader->Finish();
+  const bool cancelled = canceller && canceller->cancelled();
+  if (canceller) canceller->Detach();
+  if (stopped_by_callback || cancelled) return core::Status::Ok();
+  if (status.ok()) return core::Status(core::StatusCode::kUnavailable, "the map watch ended");
+  return FromGrpcStatus(status);
+}
+
+Replanner::Replanner(NavigationClient& client, const Eigen::Vector2d& start, PlanGoal goal,
+                     PlanCallback on_plan)
+    : client_(client), goal_(std::move(goal)), on_plan_(std::move(on_plan)), start_(start) {}
+
+Eigen::Vector2d Replanner::start() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return start_;
+}
+
+void Replanner::SetStart(const Eigen::Vector2d& start) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  start_ = start;
+}
+
+void Replanner::OnWatchError(std::function<void(const core::Status&)> callback) {
+  on_watch_error_ = std::move(callback);
+}
+
+void Replanner::Stop() {
+  stopped_ = true;
+  canceller_.Cancel();
+}
+
+bool Replanner::PlanFor(const MapEvent& trigger, core::Status* permanent_error) {
+  core::StatusOr<PlanResult> plan = client_.PlanTo(start(), goal_);
+  on_plan_(plan, trigger);
+  if (!plan.ok() && IsPermanent(plan.status())) {
+    *permanent_error = plan.status();
+    return false;
+  }
+  return true;
+}
+
+core::Status Replanner::Run(std::chrono::milliseconds reconnect_delay) {
+  core::Status permanent;
+  while (!stopped_) {
+    // From 0 the stream opens with a "current" event: the first plan of each connection.
+    core::Status watch = client_.WatchMap(
+        0,
+        [&](const MapEvent& event) { return !stopped_ && PlanFor(event, &permanent); },
+        &canceller_);
+    if (!permanent.ok()) return permanent;
+    if (stopped_) return core::Status::Ok();
+    if (IsPermanent(watch)) return watch;
+    if (on_watch_error_) on_watch_error_(watch);
+    std::this_thread::sleep_for(reconnect_delay);
+  }
+  return core::Status::Ok();
+}
+
+}  // namespace exomap::client

@@ -1,0 +1,88 @@
+#include "server/convert/navigation_convert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace exomap::convert {
+
+using core::terrain::ElevationMap;
+using core::terrain::GridGeometry;
+
+CellWindow WindowOf(const GridGeometry& grid, const Eigen::Vector2d& min,
+                    const Eigen::Vector2d& max) {
+  const Eigen::Vector2i lo = grid.CellOf(min.x(), min.y());
+  const Eigen::Vector2i hi = grid.CellOf(max.x(), max.y());
+  const int col0 = std::max(lo.x(), 0), row0 = std::max(lo.y(), 0);
+  const int col1 = std::min(hi.x(), grid.width - 1), row1 = std::min(hi.y(), grid.height - 1);
+  if (col1 < col0 || row1 < row0) return CellWindow{};
+  return CellWindow{col0, row0, col1 - col0 + 1, row1 - row0 + 1};
+}
+
+CellWindow WholeGrid(const GridGeometry& grid) { return CellWindow{0, 0, grid.width, grid.height}; }
+
+void ToProto(const ElevationMap& map, const CellWindow& window, v1::GetElevationMapResponse* out) {
+  const Eigen::Vector2d corner =
+      map.grid.origin + map.grid.resolution * Eigen::Vector2d(window.col, window.row);
+  out->set_origin_x(corner.x());
+  out->set_origin_y(corner.y());
+  out->set_resolution(map.grid.resolution);
+  out->set_width(window.cols);
+  out->set_height(window.rows);
+  out->mutable_elevation()->Reserve(static_cast<int>(window.cell_count()));
+  out->mutable_traversability()->Reserve(static_cast<int>(window.cell_count()));
+  for (int r = 0; r < window.rows; ++r) {
+    const int64_t first = map.grid.Index(window.col, window.row + r);
+    for (int c = 0; c < window.cols; ++c) {
+      out->add_elevation(map.elevation[first + c]);
+      out->add_traversability(map.traversability[first + c]);
+    }
+  }
+}
+
+core::StatusOr<ElevationMap> FromProto(const v1::GetElevationMapResponse& in) {
+  if (in.width() < 0 || in.height() < 0 || !(in.resolution() > 0) ||
+      !std::isfinite(in.origin_x()) || !std::isfinite(in.origin_y())) {
+    return core::InvalidArgument("elevation map has an unusable geometry (width " +
+                                 std::to_string(in.width()) + ", height " +
+                                 std::to_string(in.height()) + ", resolution " +
+                                 std::to_string(in.resolution()) + ")");
+  }
+  ElevationMap map;
+  map.grid.origin = {in.origin_x(), in.origin_y()};
+  map.grid.resolution = in.resolution();
+  map.grid.width = in.width();
+  map.grid.height = in.height();
+  const int64_t cells = map.grid.cell_count();
+  if (in.elevation_size() != cells || in.traversability_size() != cells) {
+    return core::InvalidArgument("elevation map of " + std::to_string(cells) + " cells carries " +
+                                 std::to_string(in.elevation_size()) + " elevations and " +
+                                 std::to_string(in.traversability_size()) + " traversabilities");
+  }
+  map.elevation.assign(in.elevation().begin(), in.elevation().end());
+  map.traversability.assign(in.traversability().begin(), in.traversability().end());
+  return map;
+}
+
+core::Status FromProto(const v1::Region& in, Eigen::Vector2d* min, Eigen::Vector2d* max) {
+  *min = {in.min_x(), in.min_y()};
+  *max = {in.max_x(), in.max_y()};
+  if (!min->allFinite() || !max->allFinite()) {
+    return core::InvalidArgument("region corners must be finite numbers");
+  }
+  if (!(min->x() < max->x()) || !(min->y() < max->y())) {
+    return core::InvalidArgument("region must have min_x < max_x and min_y < max_y");
+  }
+  return core::Status::Ok();
+}
+
+v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max) {
+  v1::Region r;
+  r.set_min_x(min.x());
+  r.set_min_y(min.y());
+  r.set_max_x(max.x());
+  r.set_max_y(max.y());
+  return r;
+}
+
+}  // namespace exomap::convert

@@ -1,0 +1,45 @@
+#pragma once
+// proto <-> core conversion of the navigation messages (elevation layers, regions),
+// shared by the daemon and the client library.
+
+#include <Eigen/Core>
+
+#include "core/common/status.h"
+#include "core/terrain/elevation_map.h"
+#include "exomap/v1/navigation.pb.h"
+
+namespace exomap::convert {
+
+// A rectangle of whole cells of a grid: columns [col, col + cols), rows [row, row + rows).
+struct CellWindow {
+  int col = 0;
+  int row = 0;
+  int cols = 0;
+  int rows = 0;
+  int64_t cell_count() const { return static_cast<int64_t>(cols) * rows; }
+};
+
+// The window of `grid`'s cells that overlap the x-y box [min, max], clipped to the grid;
+// empty (cols or rows 0) when the box misses the grid.
+CellWindow WindowOf(const core::terrain::GridGeometry& grid, const Eigen::Vector2d& min,
+                    const Eigen::Vector2d& max);
+
+// The whole grid as a window.
+CellWindow WholeGrid(const core::terrain::GridGeometry& grid);
+
+// Writes the window's cells of `map` (geometry and both layers) into `out`; the response's
+// origin is the window's corner, so it is a self-contained grid.
+void ToProto(const core::terrain::ElevationMap& map, const CellWindow& window,
+             v1::GetElevationMapResponse* out);
+
+// The elevation map a response carries; kInvalidArgument when its layer sizes do not match
+// width * height or the geometry is unusable.
+core::StatusOr<core::terrain::ElevationMap> FromProto(const v1::GetElevationMapResponse& in);
+
+// Validates a region (finite, min < max) and returns its corners.
+core::Status FromProto(const v1::Region& in, Eigen::Vector2d* min, Eigen::Vector2d* max);
+
+// A region message of the box [min, max].
+v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max);
+
+}  // namespace exomap::convert

@@ -1,0 +1,154 @@
+#include "server/handlers/version_handlers.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+
+#include "server/convert/session_convert.h"
+#include "server/grpc_status.h"
+#include "server/map_view.h"
+#include "server/merge_job.h"
+#include "server/merge_queue.h"
+#include "server/snapshot_loader.h"
+
+namespace exomap::server {
+namespace {
+
+void ToProto(const core::MapVersionInfo& in, v1::MapVersion* out) {
+  out->set_version(in.version);
+  out->set_parent(in.parent);
+  out->set_merged_session(in.merged_session);
+  out->set_created_at_ms(in.created_at_ms);
+  out->set_session_count(in.session_count);
+  out->set_vertex_count(in.vertex_count);
+  out->set_is_head(in.is_head);
+  out->set_active(in.active);
+  out->set_has_octree(std::count(in.blob_names.begin(), in.blob_names.end(),
+                                 core::kLifelongOctreeBlob) > 0);
+}
+
+// Makes the store's head what queries see; a version whose terrain cannot be loaded is
+// served with its poses only (as at daemon start).
+void PublishHead(ServiceContext& ctx, const core::MapState& head, const std::string& kind) {
+  MapEvent event;
+  event.version = head.version;
+  event.kind = kind;
+  core::StatusOr<std::shared_ptr<const MapSnapshot>> snapshot =
+      LoadSnapshot(*ctx.maps, *ctx.store, head);
+  if (snapshot.ok()) {
+    ctx.map_view->Publish(std::move(snapshot).value(), std::move(event));
+    return;
+  }
+  spdlog::error("cannot load the terrain of map version {}: {}", head.version,
+                snapshot.status().message());
+  auto poses_only = std::make_shared<MapSnapshot>();
+  poses_only->version = head.version;
+  poses_only->state = head;
+  ctx.map_view->Publish(std::move(poses_only), std::move(event));
+}
+
+// Tells watchers of the rolled-back sessions that their merge is undone.
+void PublishRolledBack(ServiceContext& ctx, const core::RollbackResult& result) {
+  for (const std::string& id : result.rolled_back_sessions) {
+    MergeProgressEvent e;
+    e.session_id = id;
+    e.stage = "done";
+    e.fraction = 1;
+    e.state = core::SessionState::kRolledBack;
+    e.reason = "rolled back to version " + std::to_string(result.head);
+    e.done = true;
+    ctx.merges->board().Publish(e);
+  }
+}
+
+bool CanRemerge(core::SessionState state) {
+  return state == core::SessionState::kRolledBack || state == core::SessionState::kRejected;
+}
+
+}  // namespace
+
+grpc::Status HandleListVersions(ServiceContext& ctx, const v1::ListVersionsRequest&,
+                                v1::ListVersionsResponse* response) {
+  core::StatusOr<std::vector<core::MapVersionInfo>> versions = ctx.maps->ListVersions();
+  if (!versions.ok()) return ToGrpcStatus(versions.status());
+  for (const core::MapVersionInfo& v : *versions) {
+    ToProto(v, response->add_versions());
+    if (v.is_head) response->set_head(v.version);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& request,
+                            v1::RollbackResponse* response) {
+  core::RollbackResult result;
+  core::Status status = ctx.merges->RunExclusive([&]() -> core::Status {
+    core::StatusOr<core::RollbackResult> rolled = ctx.maps->Rollback(request.to_version());
+    if (!rolled.ok()) return rolled.status();
+    result = std::move(rolled).value();
+    if (result.head == result.previous_head) return core::Status::Ok();  // already there
+    core::Status reloaded = ctx.merge_job->ReloadHead();
+    if (!reloaded.ok()) {
+      return core::Internal("rolled back to version " + std::to_string(result.head) +
+                            ", but the merge index could not be rebuilt (restart exomapd): " +
+                            reloaded.message());
+    }
+    PublishHead(ctx, ctx.merge_job->head(), "rolled_back");
+    return core::Status::Ok();
+  });
+  if (!status.ok()) return ToGrpcStatus(status);
+  if (result.head != result.previous_head) {
+    PublishRolledBack(ctx, result);
+    spdlog::info("rolled back from map version {} to {}: {} sessions rolled back",
+                 result.previous_head, result.head, result.rolled_back_sessions.size());
+  }
+  response->set_previous_head(result.previous_head);
+  response->set_head(result.head);
+  for (const std::string& id : result.rolled_back_sessions) response->add_rolled_back_sessions(id);
+  return grpc::Status::OK;
+}
+
+grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionRequest& request,
+                                  v1::RemergeSessionResponse* response) {
+  const std::string& id = request.id();
+  if (id.empty()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "session id is empty");
+  core::SessionSummary summary;
+  core::Status status = ctx.merges->RunExclusive([&]() -> core::Status {
+    core::StatusOr<core::SessionSummary> stored = ctx.store->GetSessionSummary(id);
+    if (!stored.ok()) return stored.status();
+    if (!CanRemerge(stored->state)) {
+      return core::FailedPrecondition(
+          "session " + id + " is " + core::SessionStateName(stored->state) +
+          "; only rolled_back or rejected sessions can be merged again");
+    }
+    EXOMAP_RETURN_IF_ERROR(ctx.store->SetSessionState(id, core::SessionState::kReceived, ""));
+    summary = std::move(stored).value();
+    summary.state = core::SessionState::kReceived;
+    summary.reason.clear();
+    return core::Status::Ok();
+  });
+  if (!status.ok()) return ToGrpcStatus(status);
+  ctx.merges->Enqueue(id);
+  spdlog::info("session {} '{}' queued to be merged again", id, summary.name);
+  convert::ToProto(summary, response->mutable_session());
+  return grpc::Status::OK;
+}
+
+grpc::Status HandleRetrainVocabulary(ServiceContext& ctx, const v1::RetrainVocabularyRequest&,
+                                     v1::RetrainVocabularyResponse* response) {
+  RetrainResult result;
+  core::Status status = ctx.merges->RunExclusive([&]() -> core::Status {
+    core::StatusOr<RetrainResult> retrained = ctx.merge_job->RetrainVocabulary();
+    if (!retrained.ok()) return retrained.status();
+    result = *retrained;
+    return core::Status::Ok();
+  });
+  if (!status.ok()) return ToGrpcStatus(status);
+  response->set_words(result.words);
+  response->set_training_sessions(result.training_sessions);
+  response->set_keyframes_reindexed(result.keyframes_reindexed);
+  response->set_keyframes_indexed(result.keyframes_indexed);
+  response->set_seconds(result.seconds);
+  return grpc::Status::OK;
+}
+
+}  // namespace exomap::server

@@ -1,0 +1,309 @@
+// Paper Tables II and III on the simulator: generates the `human` and `exo` scenarios,
+// merges their sessions with MapMerger into a temporary SqliteStore (as merge_bench does),
+// builds each session's octree from its MERGED poses (ground-truth poses where a session
+// was not merged, labelled), and evaluates
+//   Table II:  DetectChanges for every same-area pair across days, both directions, against
+//              the changed object surfaces between the two worlds (precision, recall, F,
+//              Chamfer; 5 cm threshold; region = 0.3 m around true changes);
+//   Table III: the lifelong octree's occupied voxel centres against the world's surfaces
+//              (point-to-point mean, median, max, 90th percentile).
+// Usage: change_tables_bench [--scenario human|exo|all] [--seed N] [--keep DIR]
+//                            [--gt-poses-only] [--min-blob N] [--min-occupied P] [--max-free P]
+// --keep DIR keeps (and on later runs reuses) the simulated bundles in DIR/<scenario>.
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "client/bundle/bundle.h"
+#include "core/change/change_detection.h"
+#include "core/eval/change_metrics.h"
+#include "core/eval/map_metrics.h"
+#include "core/merge/map_merger.h"
+#include "tests/core/merge/merge_test_world.h"
+#include "tests/sim/changes.h"
+#include "tests/sim/mesh.h"
+#include "tests/sim/scenario.h"
+#include "tests/sim/tum_io.h"
+
+namespace exomap {
+namespace {
+
+using core::change::ChangeOptions;
+using OcTreePtr = std::unique_ptr<octomap::OcTree>;
+
+ChangeOptions g_change_options;  // set from the command line
+
+struct SessionData {
+  sim::ScenarioSession spec;
+  core::Session session;    // with keyframe clouds, read back from the bundle
+  sim::Trajectory truth;    // world-frame base poses per vertex
+  sim::World world;         // the world during the walk
+  bool merged = false;      // false: its octree uses ground-truth poses
+  OcTreePtr octree;         // map frame
+};
+
+struct ScenarioData {
+  std::string name;
+  std::vector<SessionData> sessions;
+  Eigen::Isometry3d world_T_map = Eigen::Isometry3d::Identity();  // first session's map
+  core::MapState state;
+  double merge_seconds = 0, octree_seconds = 0;
+};
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The worlds during each session (changes applied in order, as RunScenario does).
+core::StatusOr<std::vector<sim::World>> WorldsDuring(const sim::ScenarioSpec& spec) {
+  auto world = sim::LoadWorldYaml(spec.world);
+  if (!world.ok()) return world.status();
+  std::vector<sim::World> worlds;
+  sim::World current = *world;
+  for (const auto& s : spec.sessions) {
+    if (!s.changes.empty()) {
+      auto changes = sim::LoadChangesYaml(s.changes);
+      if (!changes.ok()) return changes.status();
+      auto changed = sim::ApplyChanges(current, *changes);
+      if (!changed.ok()) return changed.status();
+      current = *changed;
+    }
+    worlds.push_back(current);
+  }
+  return worlds;
+}
+
+// Stores every session, computes features, trains a vocabulary and merges in order.
+core::Status Merge(ScenarioData* data, core::SessionStore& store) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::string> ids;
+  for (auto& s : data->sessions) {
+    auto put = store.PutSession(s.session, "digest-" + s.spec.name);
+    if (!put.ok()) return put.status();
+    ids.push_back(s.session.header.id);
+    auto f = core::merge::ComputeKeyframeFeatures(store, ids.back(), nullptr);
+    if (!f.ok()) return f.status();
+  }
+  auto vocabulary = core::merge::TrainVocabularyFromSessions(store, ids, {});
+  if (!vocabulary.ok()) return vocabulary.status();
+  core::merge::MapMerger merger;
+  for (const auto& id : ids) {
+    auto f = core::merge::ComputeKeyframeFeatures(store, id, &*vocabulary);
+    if (!f.ok()) return f.status();
+  }
+  EXOMAP_RETURN_IF_ERROR(merger.Rebuild(store, core::MapState{}, *vocabulary));
+  for (auto& s : data->sessions) {
+    auto r = merger.Merge(store, data->state, s.session.header.id);
+    if (!r.ok()) return r.status();
+    std::fprintf(stderr, "  merge %s: %s%s (%d edges, %.1f s)\n", s.spec.name.c_str(),
+                 core::SessionStateName(r->session_state),
+                 r->accepted ? "" : (" — " + r->reason).c_str(), r->diagnostics.edges_added,
+                 r->diagnostics.seconds.total);
+    if (!r->accepted) continue;
+    EXOMAP_RETURN_IF_ERROR(merger.Commit(*r));
+    data->state = r->state;
+    s.merged = r->session_state == core::SessionState::kMerged;
+  }
+  data->merge_seconds = Since(t0);
+  return core::Status::Ok();
+}
+
+// T_map_base of vertex i: merged pose, or the ground truth moved into the map frame.
+core::Pose VertexPose(const ScenarioData& data, const SessionData& s, size_t i) {
+  if (s.merged) return data.state.poses.at({s.session.header.id, s.session.header.vertices[i].id});
+  return core::Pose::FromIsometry(data.world_T_map.inverse() * s.truth[i].pose.ToIsometry());
+}
+
+core::Status BuildOctrees(ScenarioData* data, bool ground_truth_poses) {
+  const auto t0 = std::chrono::steady_clock::now();
+  for (auto& s : data->sessions) {
+    if (ground_truth_poses) s.merged = false;
+    const auto& header = s.session.header;
+    if (s.truth.size() != header.vertices.size())
+      return core::Internal(s.spec.name + ": ground truth and vertices differ in number");
+    std::map<int64_t, size_t> index;
+    for (size_t i = 0; i < header.vertices.size(); ++i) index[header.vertices[i].id] = i;
+    std::vector<core::change::PlacedScan> scans;
+    for (const auto& kf : s.session.keyframes) {
+      scans.push_back(core::change::PlaceKeyframeScan(
+          VertexPose(*data, s, index.at(kf.vertex_id)), header.camera.T_base_camera, kf.cloud));
+    }
+    auto tree = core::change::BuildSessionOctree(scans, {});
+    if (!tree.ok()) return tree.status();
+    s.octree = std::move(*tree);
+  }
+  data->octree_seconds = Since(t0);
+  return core::Status::Ok();
+}
+
+// world_T_map of the first session, from scenario.json.
+core::StatusOr<Eigen::Isometry3d> FirstWorldTMap(const std::filesystem::path& out) {
+  std::ifstream in(out / "scenario.json");
+  if (!in) return core::NotFound("no " + (out / "scenario.json").string());
+  const auto j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded()) return core::InvalidArgument("scenario.json does not parse");
+  const auto v = j["sessions"][0]["world_T_map"].get<std::vector<double>>();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(v[6], v[3], v[4], v[5]).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+  return T;
+}
+
+// Simulates the scenario into `out` (or reuses it when out/scenario.json exists and
+// `reuse`), and reads the bundles and their ground truth back.
+core::StatusOr<ScenarioData> Prepare(const std::string& name, uint64_t seed,
+                                     const std::filesystem::path& out, bool reuse) {
+  auto spec = sim::LoadScenario(std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios" /
+                                name);
+  if (!spec.ok()) return spec.status();
+  auto worlds = WorldsDuring(*spec);
+  if (!worlds.ok()) return worlds.status();
+  if (!reuse || !std::filesystem::exists(out / "scenario.json")) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto run = sim::RunScenario(*spec, seed, out);
+    if (!run.ok()) return run.status();
+    std::fprintf(stderr, "%s: simulated %zu sessions in %.0f s\n", name.c_str(),
+                 run->sessions.size(), Since(t0));
+  }
+  ScenarioData data;
+  data.name = name;
+  auto world_T_map = FirstWorldTMap(out);
+  if (!world_T_map.ok()) return world_T_map.status();
+  data.world_T_map = *world_T_map;
+  for (size_t i = 0; i < spec->sessions.size(); ++i) {
+    const auto dir = out / spec->sessions[i].name;
+    auto session = client::ReadBundle(dir);
+    if (!session.ok()) return session.status();
+    auto truth = sim::ReadTum(dir / "ground_truth" / "poses.txt");
+    if (!truth.ok()) return truth.status();
+    data.sessions.push_back(
+        {spec->sessions[i], std::move(*session), std::move(*truth), (*worlds)[i], false, nullptr});
+  }
+  return data;
+}
+
+std::vector<Eigen::Vector3f> ToWorld(const ScenarioData& data, const octomap::OcTree& tree) {
+  const Eigen::Isometry3f T = data.world_T_map.cast<float>();
+  auto points = core::change::OccupiedVoxelCenters(tree);
+  for (auto& p : points) p = T * p;
+  return points;
+}
+
+// The walked area of the sessions plus `margin` metres (the simulator's changes.ply uses 2 m;
+// the map's ground truth needs the sensor's reach, OctreeOptions::max_range, and more).
+Eigen::AlignedBox3f Bounds(const std::vector<const SessionData*>& sessions, double margin = 2.0) {
+  Eigen::AlignedBox3f box;
+  for (const auto* s : sessions) box.extend(sim::GroundTruthBounds(s->world, s->truth, margin));
+  return box;
+}
+
+void TableII(const ScenarioData& data, const char* poses) {
+  std::printf("\nTable II (%s, octrees from %s poses): precision recall F-score Chamfer[m] "
+              "| detected in/out of region | time[s]\n",
+              data.name.c_str(), poses);
+  for (const auto& p : data.sessions) {
+    for (const auto& c : data.sessions) {
+      if (p.spec.area != c.spec.area || p.spec.day == c.spec.day) continue;
+      auto r = core::change::DetectChanges(p.octree.get(), *c.octree, g_change_options);
+      if (!r.ok()) continue;
+      const auto gt = sim::ChangedSurfaces(p.world, c.world, 0.01, Bounds({&p, &c}));
+      auto e = core::EvaluateChanges(ToWorld(data, *r->added), ToWorld(data, *r->removed),
+                                     gt.points, gt.labels);
+      if (!e.ok()) continue;
+      const auto& a = e->all;
+      std::printf("  %-8s -> %-8s %5.1f %% %5.1f %% %5.1f %% %.3f | %zu / %zu | %.2f%s%s\n",
+                  p.spec.name.c_str(), c.spec.name.c_str(), 100 * a.precision, 100 * a.recall,
+                  100 * a.f_score, a.chamfer, a.detected, a.outside_region, r->seconds,
+                  p.merged ? "" : " [prior: gt poses]", c.merged ? "" : " [current: gt poses]");
+    }
+  }
+}
+
+// Folds the sessions' octrees in merge order and scores the result against `world`.
+void MapRow(const ScenarioData& data, const std::vector<const SessionData*>& sessions,
+            const sim::World& world, const std::string& label) {
+  std::vector<const octomap::OcTree*> chain;
+  for (const auto* s : sessions) chain.push_back(s->octree.get());
+  auto lifelong = core::change::ReplayLifelong(nullptr, chain, g_change_options);
+  if (!lifelong.ok()) return;
+  const auto gt = sim::SampleSurfaces(sim::BuildMesh(world), 0.01, Bounds(sessions, 6.0));
+  auto q = core::EvaluateMap(ToWorld(data, *lifelong->lifelong), gt);
+  if (!q.ok()) return;
+  std::printf("  %-40s %.3f  %.3f  %.3f  %.3f  (%zu voxels)\n", label.c_str(), q->mean, q->median,
+              q->max, q->p90, q->points);
+}
+
+void TableIII(const ScenarioData& data, const char* poses) {
+  std::printf("\nTable III (%s, %s poses): mean median max 90%% [m]\n", data.name.c_str(), poses);
+  std::map<int, std::vector<const SessionData*>> by_day;
+  std::vector<const SessionData*> all;
+  for (const auto& s : data.sessions) by_day[s.spec.day].push_back(&s), all.push_back(&s);
+  auto names = [](const std::vector<const SessionData*>& v) {
+    std::string n;
+    for (const auto* s : v) n += (n.empty() ? "" : " + ") + s->spec.name;
+    return n;
+  };
+  for (const auto& [day, sessions] : by_day) {
+    MapRow(data, sessions, sessions.back()->world, names(sessions));
+  }
+  if (by_day.size() > 1) MapRow(data, all, all.back()->world, names(all));
+}
+
+int Run(const std::string& name, uint64_t seed, const std::filesystem::path& keep,
+        bool gt_only) {
+  const auto out = keep.empty() ? std::filesystem::temp_directory_path() /
+                                      ("exomap_tables_" + name + "_" + std::to_string(getpid()))
+                                : keep / name;
+  auto data = Prepare(name, seed, out, /*reuse=*/!keep.empty());
+  if (!data.ok()) return std::fprintf(stderr, "%s\n", data.status().ToString().c_str()), 1;
+  auto store = core::merge::testing::OpenTempStore("tables_" + name);
+  if (!store.ok()) return 1;
+  if (!gt_only) {
+    const core::Status merged = Merge(&*data, *(*store)->store);
+    if (!merged.ok()) std::fprintf(stderr, "merge failed: %s\n", merged.ToString().c_str());
+  }
+  for (bool gt_poses : {false, true}) {
+    if (gt_only && !gt_poses) continue;
+    if (!BuildOctrees(&*data, gt_poses).ok()) return 1;
+    const char* poses = gt_poses ? "ground-truth" : "merged";
+    std::fprintf(stderr, "%s: merge %.0f s, octrees (%s poses) %.1f s\n", name.c_str(),
+                 data->merge_seconds, poses, data->octree_seconds);
+    if (name == "human") TableII(*data, poses);
+    TableIII(*data, poses);
+  }
+  if (keep.empty()) std::filesystem::remove_all(out);
+  return 0;
+}
+
+}  // namespace
+}  // namespace exomap
+
+int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // rows appear as they are computed
+  std::string scenario = "all";
+  uint64_t seed = 1;
+  std::filesystem::path keep;
+  bool gt_only = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--gt-poses-only")) gt_only = true;
+    if (i + 1 >= argc) break;
+    if (!std::strcmp(argv[i], "--scenario")) scenario = argv[i + 1];
+    if (!std::strcmp(argv[i], "--seed")) seed = std::stoull(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--keep")) keep = argv[i + 1];
+    auto& o = exomap::g_change_options;
+    if (!std::strcmp(argv[i], "--min-blob")) o.min_blob_voxels = std::stoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--min-occupied")) o.min_occupied_probability = std::stod(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--max-free")) o.max_free_probability = std::stod(argv[i + 1]);
+  }
+  int status = 0;
+  for (const char* name : {"human", "exo"}) {
+    if (scenario == "all" || scenario == name) status |= exomap::Run(name, seed, keep, gt_only);
+  }
+  return status;
+}
