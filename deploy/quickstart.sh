@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, starts exomapd with its embedded SQLite store, and runs
-# the main job end to end on simulated walks with ground truth (the paper's Section IV-D
-# building: a meeting room, a corridor and an office, three sessions):
+# the main job end to end: the paper's Section IV-D experiment on simulated walks with
+# ground truth (a meeting room, a corridor and an office; three sessions):
 #   each session is uploaded and merged into the lifelong map, its optimised poses are
-#   exported and compared with the ground truth, and a restart shows the map is kept.
-# Planning (the paper's three routes) is not built yet; see the README.
+#   compared with the ground truth, what changed is counted, and the path from the same
+#   start in the corridor to the same goal in the office is planned and drawn. Expected,
+#   as in the paper's Fig. 5: direct through the corridor; rerouted through the meeting
+#   room (an obstacle blocks the corridor); direct again (the obstacle is gone).
+#   A restart then shows the map is kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
@@ -47,6 +50,10 @@ exomap health
 echo "== simulating the three walks of the planning demo (with ground truth)"
 "$BIN/exomap-sim" scenario planning-demo --out "$WORK/demo" --seed 1 >/dev/null
 SESSIONS=$(sed -n 's/.*"dir": *"\([^"]*\)".*/\1/p' "$WORK/demo/scenario.json")
+# The query, in the first session's map frame: "start": [x, y, yaw], "goal": [x, y, yaw].
+QUERY=$(tr -d ' \n' <"$WORK/demo/scenario.json")
+START=$(echo "$QUERY" | sed -n 's/.*"start":\[\([^],]*\),\([^],]*\),.*/\1,\2/p')
+GOAL=$(echo "$QUERY" | sed -n 's/.*"goal":\[\([^],]*\),\([^],]*\),.*/\1,\2/p')
 
 EVAL_ARGS=()
 for dir in $SESSIONS; do
@@ -58,12 +65,22 @@ for dir in $SESSIONS; do
   EVAL_ARGS+=(--est "$WORK/$dir.poses.txt" --gt "$bundle/ground_truth/poses.txt")
   echo "   trajectory error of the sessions merged so far, against ground truth:"
   "$BIN/exomap" eval trajectory "${EVAL_ARGS[@]}" | sed 's/^/   /'
+  exomap changes 0 --out "$WORK/$dir.changes" | sed 's/^/   /'
+  echo "   path from the corridor ($START) to the office ($GOAL):"
+  # A plan that finds no path says why and exits 1; the demo goes on to the next walk.
+  { exomap plan --from "$START" --to "$GOAL" --png "$WORK/$dir.path.png" || true; } |
+    sed -e '/^  x /d' -e 's/^/   /'
+  echo "   map and path drawn in $WORK/$dir.path.png"
 done
 
 echo "== restarting exomapd: sessions and map must still be there"
 stop_daemon
 start_daemon
 exomap sessions list
+exomap versions list
+exomap export octomap "$WORK/lifelong.bt" >/dev/null
+exomap export elevation "$WORK/elevation" >/dev/null
 echo
 echo "Done. The store is $STORE; the daemon log is $WORK/exomapd.log."
+echo "The lifelong octree is $WORK/lifelong.bt (octovis); the Nav2 map and terrain picture are in $WORK/elevation/."
 echo "Run the daemon yourself with: $BIN/exomapd --store $STORE"

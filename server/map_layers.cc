@@ -113,11 +113,39 @@ std::shared_ptr<const terrain::ElevationMap> ComputeElevation(
       terrain::BuildMergedElevationMap(points, clusters, options));
 }
 
+// Each map-frame session's trajectory (x-y of its vertices in id order).
+std::vector<std::vector<Eigen::Vector2d>> WalkedLines(const core::MapState& state) {
+  std::vector<std::vector<Eigen::Vector2d>> lines;
+  for (const std::string& id : state.sessions) {
+    if (!InMapFrame(state, id)) continue;
+    std::vector<Eigen::Vector2d>& line = lines.emplace_back();
+    for (const auto& [vertex, pose] : SessionPoses(state, id)) line.push_back(pose.translation.head<2>());
+  }
+  return lines;
+}
+
+// How far from a walked trajectory unobserved floor counts as walkable: the body's
+// circumscribed radius and a cell, so that the footprint fits along the walked line at
+// any heading (a band only as wide as the footprint would admit just its centre line).
+double WalkedRadius(const planning::PlannerOptions& options, double cell) {
+  return options.CircumRadius() + cell;
+}
+
+// The cells the body's centre may stand on: terrain, body column, and where it walked.
+planning::NavigationGrid NavigationFor(const terrain::ElevationMap& elevation,
+                                       const octomap::OcTree& lifelong, const core::MapState& state,
+                                       const planning::PlannerOptions& options) {
+  planning::NavigationGrid nav = planning::BuildNavigationGrid(elevation, &lifelong, options);
+  planning::MarkWalkedCells(nav, elevation, WalkedLines(state),
+                            WalkedRadius(options, elevation.grid.resolution));
+  return nav;
+}
+
 // The roadmap over `elevation`: the previous one repaired inside `regions` when it lies on
 // the same grid, built anew otherwise.
 core::StatusOr<std::shared_ptr<const planning::Roadmap>> ComputeRoadmap(
     const terrain::ElevationMap& elevation, const octomap::OcTree& lifelong,
-    const planning::Roadmap* previous, const std::vector<planning::Region>& regions,
+    const core::MapState& state, const planning::Roadmap* previous, const std::vector<planning::Region>& regions,
     const planning::PlannerOptions& options, bool* repaired) {
   *repaired = false;
   if (elevation.grid.cell_count() == 0) return std::shared_ptr<const planning::Roadmap>();
@@ -126,11 +154,13 @@ core::StatusOr<std::shared_ptr<const planning::Roadmap>> ComputeRoadmap(
     if (same_grid && !regions.empty()) {
       planning::NavigationGrid nav = previous->grid();
       planning::UpdateNavigationGrid(nav, elevation, &lifelong, regions, options);
+      planning::MarkWalkedCells(nav, elevation, WalkedLines(state),
+                                WalkedRadius(options, elevation.grid.resolution));
       *repaired = true;
       return previous->Repaired(std::move(nav), &elevation, regions);
     }
-    planning::NavigationGrid nav = planning::BuildNavigationGrid(elevation, &lifelong, options);
-    return planning::Roadmap::Build(std::move(nav), &elevation, options);
+    return planning::Roadmap::Build(NavigationFor(elevation, lifelong, state, options), &elevation,
+                                    options);
   }();
   if (!roadmap.ok()) return roadmap.status();
   return std::shared_ptr<const planning::Roadmap>(std::move(roadmap).value());
@@ -179,6 +209,9 @@ core::StatusOr<std::shared_ptr<const octomap::OcTree>> MapLayerBuilder::SessionO
   core::StatusOr<std::unique_ptr<octomap::OcTree>> tree =
       change::BuildSessionOctree(scans, options_.octree);
   if (!tree.ok()) return tree.status();
+  std::vector<Eigen::Vector3d> walked;
+  for (const auto& [vertex_id, pose] : poses) walked.push_back(pose.translation);
+  change::CarveWalkedVolume(**tree, walked, options_.carving);
   std::shared_ptr<const octomap::OcTree> shared(std::move(tree).value());
   session_octrees_[session_id] = {std::move(poses), shared};
   return shared;
@@ -247,7 +280,7 @@ core::StatusOr<MapLayers> MapLayerBuilder::Compute(core::SessionStore& store,
 
   start = Clock::now();
   core::StatusOr<std::shared_ptr<const planning::Roadmap>> roadmap =
-      ComputeRoadmap(*layers.elevation, *layers.lifelong, head_.roadmap.get(), r.changed_regions,
+      ComputeRoadmap(*layers.elevation, *layers.lifelong, next, head_.roadmap.get(), r.changed_regions,
                      options_.planner, &r.roadmap_repaired);
   if (roadmap.ok()) {
     layers.roadmap = std::move(roadmap).value();
@@ -298,7 +331,7 @@ core::StatusOr<MapLayers> LoadLayers(core::MapStore& maps, core::SessionStore& s
   core::StatusOr<std::string> roadmap_bytes = maps.GetVersionBlob(state.version, core::kRoadmapBlob);
   if (roadmap_bytes.ok() && layers.elevation && layers.lifelong) {
     planning::NavigationGrid nav =
-        planning::BuildNavigationGrid(*layers.elevation, layers.lifelong.get(), options.planner);
+        NavigationFor(*layers.elevation, *layers.lifelong, state, options.planner);
     auto roadmap = planning::Roadmap::Deserialize(*roadmap_bytes, std::move(nav),
                                                   layers.elevation.get(), options.planner);
     if (!roadmap.ok()) return roadmap.status();

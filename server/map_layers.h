@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/change/body_carving.h"
 #include "core/change/change_detection.h"
 #include "core/planning/navigation_grid.h"
 #include "core/planning/planner_options.h"
@@ -27,6 +28,7 @@ namespace exomap::server {
 
 struct MapLayerOptions {
   core::change::OctreeOptions octree;
+  core::change::BodyCarving carving;  // the walker's swept body is free space
   core::change::ChangeOptions change;
   core::change::MoveTolerance move_tolerance;
   core::terrain::TerrainOptions terrain;

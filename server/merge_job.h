@@ -56,6 +56,11 @@ class MergeJob {
   // null (tests of the job alone).
   void set_map_view(MapView* view) { map_view_ = view; }
 
+  // Publishes the head and its layers on the map view (when there is one) with an event of
+  // `kind` ("loaded", "merged", "rolled_back"). Call on the merge worker or before it runs.
+  void PublishHead(const std::string& kind, const std::string& session_id,
+                   std::vector<core::planning::Region> changed_regions);
+
   // The head state merges build on (the worker's copy).
   const core::MapState& head() const { return head_; }
 
@@ -70,9 +75,6 @@ class MergeJob {
   // Loads the head version's layers (octrees, elevation, roadmap) from the store; on error
   // logs it and starts from none, so the next merge rebuilds them from every session.
   void ReloadLayers();
-  // Publishes the head and its layers on the map view, when there is one.
-  void PublishHead(const std::string& kind, const std::string& session_id,
-                   std::vector<core::planning::Region> changed_regions);
 
   core::SessionStore* store_;
   core::MapStore* maps_;

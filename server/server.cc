@@ -11,7 +11,6 @@
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
 #include "server/services.h"
-#include "server/snapshot_loader.h"
 
 namespace exomap::server {
 namespace {
@@ -48,30 +47,6 @@ core::Status ExomapServer::QueueUnmergedSessions() {
   return core::Status::Ok();
 }
 
-core::Status ExomapServer::PublishHeadSnapshot() {
-  core::StatusOr<core::MapState> head = store_->LoadHead();
-  if (!head.ok()) return head.status();
-  if (head->version == 0) return core::Status::Ok();  // the empty snapshot is current already
-  core::StatusOr<std::shared_ptr<const MapSnapshot>> snapshot =
-      LoadSnapshot(*store_, *store_, *head);
-  MapEvent loaded;
-  loaded.version = head->version;
-  loaded.kind = "loaded";
-  if (!snapshot.ok()) {
-    // Serve the poses anyway; PlanPath and GetElevationMap say the terrain is missing.
-    spdlog::error("cannot load the terrain of map version {}: {}", head->version,
-                  snapshot.status().message());
-    auto poses_only = std::make_shared<MapSnapshot>();
-    poses_only->version = head->version;
-    poses_only->state = std::move(head).value();
-    map_view_->Publish(std::move(poses_only), std::move(loaded));
-    return core::Status::Ok();
-  }
-  map_view_->Publish(std::move(snapshot).value(), std::move(loaded));
-  spdlog::info("serving map version {}", head->version);
-  return core::Status::Ok();
-}
-
 core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerConfig& config) {
   EXOMAP_RETURN_IF_ERROR(ValidateConfig(config));
   std::unique_ptr<ExomapServer> server(new ExomapServer());
@@ -91,7 +66,6 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   spdlog::info("store {} (schema version {})", store_path, server->store_->schema_version());
   server->map_view_ = std::make_unique<MapView>();
   server->ctx_.map_view = server->map_view_.get();
-  EXOMAP_RETURN_IF_ERROR(server->PublishHeadSnapshot());
 
   core::StatusOr<std::unique_ptr<MergeJob>> job =
       MergeJob::Create(server->store_.get(), server->store_.get(), core::merge::MergeOptions());
@@ -99,6 +73,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->merge_job_ = std::move(job).value();
   MergeJob* merge_job = server->merge_job_.get();
   merge_job->set_map_view(server->map_view_.get());
+  merge_job->PublishHead("loaded", "", {});  // the head's layers, loaded by Create
   server->ctx_.merge_job = merge_job;
   server->merge_queue_ = std::make_unique<MergeQueue>(
       [merge_job](const std::string& id, ProgressBoard& board, const std::atomic<bool>& cancelled) {

@@ -43,8 +43,6 @@ class ExomapServer {
   // Queues every stored session whose merge has not ended, in upload order (merges
   // interrupted by a crash or a restart are redone).
   core::Status QueueUnmergedSessions();
-  // Makes the head version's snapshot current in map_view_ (queries answer from it).
-  core::Status PublishHeadSnapshot();
 
   std::unique_ptr<storage::SqliteStore> store_;
   std::unique_ptr<MapView> map_view_;

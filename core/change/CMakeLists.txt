@@ -3,4 +3,5 @@ target_sources(exomap_core PRIVATE
   octree_build.cc
   octree_voxels.cc
   session_motion.cc
+  body_carving.cc
 )

@@ -36,6 +36,24 @@ octomap::KeySet OccupiedThenFree(const OcTree& occupied_in, const OcTree& observ
   return keys;
 }
 
+// The occupied voxels of `prior` stacked on the `removed` ones (contiguous upwards) that
+// `current` never observed.
+octomap::KeySet RestingOn(const octomap::KeySet& removed, const OcTree& prior,
+                          const OcTree& current, const Evidence& evidence) {
+  octomap::KeySet resting;
+  for (const octomap::OcTreeKey& base : removed) {
+    octomap::OcTreeKey key = base;
+    while (key[2] < 0xFFFF) {
+      ++key[2];
+      const octomap::OcTreeNode* above = prior.search(key);
+      if (!above || above->getLogOdds() <= evidence.occupied_above) break;
+      if (current.search(key) != nullptr || removed.count(key)) break;  // O_c decides it
+      if (!resting.insert(key).second) break;  // the column above is already done
+    }
+  }
+  return resting;
+}
+
 Status CheckInputs(const OcTree* prior, const OcTree& current, const ChangeOptions& options) {
   if (options.min_blob_voxels < 1) return InvalidArgument("min_blob_voxels must be at least 1");
   if (!(options.max_free_probability > 0 &&
@@ -79,6 +97,14 @@ StatusOr<ChangeResult> DetectChanges(const OcTree* prior, const OcTree& current,
     result.lifelong = std::make_unique<OcTree>(*prior);
     for (const auto& key : observed_free) {
       result.lifelong->setNodeValue(key, current.search(key)->getLogOdds(), /*lazy_eval=*/true);
+    }
+    if (options.remove_resting_on_removed) {
+      const octomap::KeySet resting = RestingOn(removed, *prior, current, evidence);
+      const float free_value = prior->getClampingThresMinLog();
+      for (const auto& key : resting) {
+        result.lifelong->setNodeValue(key, free_value, /*lazy_eval=*/true);
+        removed.insert(key);
+      }
     }
   }
   OverlayOccupiedWins(result.lifelong, current);  // Ol = Õp + Oc

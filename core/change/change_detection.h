@@ -76,6 +76,12 @@ struct ChangeOptions {
   // grazing ray, a voxel hit and missed about equally often) it is no evidence either way.
   double min_occupied_probability = 0.5;
   double max_free_probability = 0.5;
+  // Objects go as a whole: the occupied voxels of O_p stacked directly on a removed blob
+  // (same x-y, contiguous upwards) that O_c never observed are removed with it. A thigh
+  // camera sees a box's lower sides free once it is gone but rarely its top, which would
+  // otherwise float in the lifelong map and block the body's column. Only blobs that pass
+  // the blob filter carry anything, so a noise voxel at a wall's foot cannot take the wall.
+  bool remove_resting_on_removed = true;
 };
 
 // Voxel counts are finest voxels (a pruned leaf counts as all the voxels it stands for).

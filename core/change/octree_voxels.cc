@@ -151,5 +151,4 @@ size_t CountOccupiedVoxels(const OcTree& tree) {
   return count;
 }
 
-
 }  // namespace exomap::core::change

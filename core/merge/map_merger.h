@@ -1,8 +1,9 @@
 #pragma once
 // The merge pipeline (paper Sec. III-B, eq. 1): a new session's keyframes are matched by
 // BoW against every merged session's keyframes, the top candidates registered by SIFT + PnP,
-// the best per keyframe kept as an inter-session edge, and the pose graph of all merged
-// sessions re-optimised. Merge never mutates the merger; Commit adds the session to the
+// the best per keyframe kept as an inter-session edge when it is consistent with the others
+// (EdgeConsistencyOptions), loop proposals within the session registered the same way
+// (IntraSessionLoopOptions), and the pose graph of all merged sessions re-optimised. Merge never mutates the merger; Commit adds the session to the
 // keyframe index once the caller has stored the new map version.
 
 #include <cstdint>

@@ -85,50 +85,60 @@ std::vector<int32_t> GridAStar::Components() const {
 
 template <typename Heuristic, typename IsGoal>
 GridAStarResult GridAStar::Search(int64_t source, const Heuristic& heuristic, const IsGoal& is_goal,
-                                  int64_t max_expanded,
-                                  std::chrono::steady_clock::time_point deadline) const {
+                                  int64_t max_expanded, std::chrono::steady_clock::time_point deadline,
+                                  int radius_cells) const {
   GridAStarResult result;
-  const int64_t n = grid_.cell_count();
+  // The search stays inside a window of radius_cells around the source (0: the whole grid);
+  // its arrays are the window's size.
+  const int sc = static_cast<int>(source % grid_.width), sr = static_cast<int>(source / grid_.width);
+  const int c0 = radius_cells > 0 ? std::max(0, sc - radius_cells) : 0;
+  const int r0 = radius_cells > 0 ? std::max(0, sr - radius_cells) : 0;
+  const int c1 = radius_cells > 0 ? std::min(grid_.width - 1, sc + radius_cells) : grid_.width - 1;
+  const int r1 = radius_cells > 0 ? std::min(grid_.height - 1, sr + radius_cells) : grid_.height - 1;
+  const int w = c1 - c0 + 1;
+  const int64_t n = static_cast<int64_t>(w) * (r1 - r0 + 1);
+  auto local = [&](int c, int r) { return static_cast<int64_t>(r - r0) * w + (c - c0); };
   std::vector<float> g(n, std::numeric_limits<float>::infinity());
   std::vector<int32_t> parent(n, -1);
   std::vector<uint8_t> closed(n, 0);
-  using Entry = std::pair<double, int64_t>;  // f, cell
+  using Entry = std::pair<float, int32_t>;  // f, local cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  g[source] = 0;
-  open.push({heuristic(static_cast<int>(source % grid_.width), static_cast<int>(source / grid_.width)), source});
+  const int64_t local_source = local(sc, sr);
+  g[local_source] = 0;
+  open.push({static_cast<float>(heuristic(sc, sr)), static_cast<int32_t>(local_source)});
   int64_t reached = -1;
   while (!open.empty()) {
-    const int64_t u = open.top().second;
+    const int32_t u = open.top().second;
     open.pop();
     if (closed[u]) continue;
     closed[u] = 1;
-    if (is_goal(u)) {
+    const int uc = c0 + static_cast<int>(u % w), ur = r0 + static_cast<int>(u / w);
+    const int64_t gu = grid_.Index(uc, ur);
+    if (is_goal(gu)) {
       reached = u;
       break;
     }
     if (++result.expanded >= max_expanded) return result;
     if ((result.expanded & 1023) == 0 && std::chrono::steady_clock::now() > deadline) return result;
-    const int uc = static_cast<int>(u % grid_.width), ur = static_cast<int>(u / grid_.width);
     for (int k = 0; k < 8; ++k) {
       const int vc = uc + kDc[k], vr = ur + kDr[k];
-      if (!grid_.Contains(vc, vr)) continue;
-      const int64_t v = grid_.Index(vc, vr);
-      const bool diagonal = k >= 4;
-      const auto& ok = diagonal ? diagonal_ok_ : axis_ok_;
-      if (closed[v] || !ok[u] || !ok[v]) continue;
-      const float candidate = g[u] + (diagonal ? static_cast<float>(std::sqrt(2.0)) : 1.0f);
+      if (vc < c0 || vc > c1 || vr < r0 || vr > r1) continue;
+      const int64_t gv = grid_.Index(vc, vr);
+      const int64_t v = local(vc, vr);
+      const auto& ok = k >= 4 ? diagonal_ok_ : axis_ok_;
+      if (closed[v] || !ok[gu] || !ok[gv]) continue;
+      const float candidate = g[u] + (k >= 4 ? static_cast<float>(std::sqrt(2.0)) : 1.0f);
       if (candidate >= g[v]) continue;
       g[v] = candidate;
-      parent[v] = static_cast<int32_t>(u);
-      open.push({candidate + heuristic(vc, vr), v});
+      parent[v] = u;
+      open.push({candidate + static_cast<float>(heuristic(vc, vr)), static_cast<int32_t>(v)});
     }
   }
   if (reached < 0) return result;
   result.found = true;
   result.length = g[reached] * grid_.resolution;
-  for (int64_t c = reached; c != -1; c = c == source ? -1 : parent[c]) {
-    result.path.push_back(grid_.CenterOf(static_cast<int>(c % grid_.width),
-                                         static_cast<int>(c / grid_.width)));
+  for (int64_t c = reached; c != -1; c = c == local_source ? -1 : parent[c]) {
+    result.path.push_back(grid_.CenterOf(c0 + static_cast<int>(c % w), r0 + static_cast<int>(c / w)));
   }
   std::reverse(result.path.begin(), result.path.end());
   return result;
@@ -143,16 +153,16 @@ GridAStarResult GridAStar::Plan(const Eigen::Vector2d& start, const Eigen::Vecto
   return Search(
       grid_.Index(s.x(), s.y()), [&t](int c, int r) { return Octile(t.x() - c, t.y() - r); },
       [target](int64_t cell) { return cell == target; }, std::numeric_limits<int64_t>::max(),
-      deadline);
+      deadline, 0);
 }
 
 GridAStarResult GridAStar::SearchUntil(const Eigen::Vector2d& start,
                                        const std::function<bool(int64_t)>& is_goal,
-                                       int64_t max_expanded) const {
+                                       int64_t max_expanded, int radius_cells) const {
   if (!IsStandable(start)) return {};
   const Eigen::Vector2i s = grid_.CellOf(start.x(), start.y());
   return Search(grid_.Index(s.x(), s.y()), [](int, int) { return 0.0; }, is_goal, max_expanded,
-                std::chrono::steady_clock::time_point::max());
+                std::chrono::steady_clock::time_point::max(), radius_cells);
 }
 
 }  // namespace exomap::core::planning

@@ -40,10 +40,11 @@ class GridAStar {
   bool IsStandable(const Eigen::Vector2d& p) const;
 
   // Dijkstra from the cell holding start to the nearest cell where is_goal(cell index) holds,
-  // giving up after max_expanded cells; found = false when none was reached.
+  // giving up after max_expanded cells and staying within radius_cells (rows and columns)
+  // of the start when radius_cells > 0; found = false when none was reached.
   GridAStarResult SearchUntil(const Eigen::Vector2d& start,
                               const std::function<bool(int64_t)>& is_goal,
-                              int64_t max_expanded) const;
+                              int64_t max_expanded, int radius_cells = 0) const;
 
   const terrain::GridGeometry& grid() const { return grid_; }
 
@@ -58,7 +59,8 @@ class GridAStar {
   // closed cell where is_goal holds.
   template <typename Heuristic, typename IsGoal>
   GridAStarResult Search(int64_t source, const Heuristic& heuristic, const IsGoal& is_goal,
-                         int64_t max_expanded, std::chrono::steady_clock::time_point deadline) const;
+                         int64_t max_expanded, std::chrono::steady_clock::time_point deadline,
+                         int radius_cells) const;
 
   terrain::GridGeometry grid_;
   std::vector<uint8_t> axis_ok_, diagonal_ok_;

@@ -52,10 +52,12 @@ struct Bridger {
     const terrain::GridGeometry& g = lattice.grid();
     const Eigen::Vector2d from(milestones[x].x, milestones[x].y);
     const int32_t own = sets.Find(x);
-    const GridAStarResult path = lattice.SearchUntil(
-        from,
-        [&](int64_t cell) { return occupant[cell] >= 0 && sets.Find(occupant[cell]) != own; },
-        g.cell_count());
+    auto other_set = [&](int64_t cell) {
+      return occupant[cell] >= 0 && sets.Find(occupant[cell]) != own;
+    };
+    constexpr int kNearCells = 100;  // a 10 m window first, the whole grid if that fails
+    GridAStarResult path = lattice.SearchUntil(from, other_set, g.cell_count(), kNearCells);
+    if (!path.found) path = lattice.SearchUntil(from, other_set, g.cell_count());
     if (!path.found) return false;
     const Eigen::Vector2d last = path.path.back();
     const Eigen::Vector2i c = g.CellOf(last.x(), last.y());

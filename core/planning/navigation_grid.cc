@@ -78,6 +78,39 @@ void ApplyBodyColumn(NavigationGrid& nav, const terrain::ElevationMap& elevation
   }
 }
 
+// Marks free exactly the unobserved cells of the box that lie in small holes of walkable ground:
+// at least 5 of their 8 neighbours are observed and free. Depth cameras leave such holes
+// in floors (grazing rays, dropouts); a hole wider than two cells stays unknown. Only
+// observed cells count as neighbours, so the result does not depend on the order cells
+// are visited or on earlier fills (a region update equals a rebuild).
+void FillSmallHoles(NavigationGrid& nav, const terrain::ElevationMap& elevation,
+                    const CellBox& box) {
+  const terrain::GridGeometry& g = nav.grid;
+  auto observed_free = [&](int col, int row) {
+    if (!g.Contains(col, row)) return false;
+    const int64_t j = g.Index(col, row);
+    return elevation.IsKnown(j) && nav.free[j] != 0;
+  };
+  std::vector<std::pair<int64_t, uint8_t>> decided;
+  for (int row = box.row0; row <= box.row1; ++row) {
+    for (int col = box.col0; col <= box.col1; ++col) {
+      if (elevation.IsKnown(g.Index(col, row))) continue;
+      int free_neighbours = 0;
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc)
+          if ((dr != 0 || dc != 0) && observed_free(col + dc, row + dr)) ++free_neighbours;
+      decided.emplace_back(g.Index(col, row), free_neighbours >= 5 ? 1 : 0);
+    }
+  }
+  for (const auto& [i, free] : decided) nav.free[i] = free;
+}
+
+// The box grown by one cell on every side (neighbours of its edge cells may be holes).
+CellBox Grown(const CellBox& box, const terrain::GridGeometry& g) {
+  return {std::max(box.col0 - 1, 0), std::max(box.row0 - 1, 0), std::min(box.col1 + 1, g.width - 1),
+          std::min(box.row1 + 1, g.height - 1)};
+}
+
 }  // namespace
 
 float NavigationGrid::ClearanceAt(double x, double y) const {
@@ -124,6 +157,7 @@ NavigationGrid BuildNavigationGrid(const terrain::ElevationMap& elevation,
   if (all.Empty()) return nav;
   ApplyTerrain(nav, elevation, options, all);
   if (lifelong != nullptr) ApplyBodyColumn(nav, elevation, *lifelong, options, all);
+  FillSmallHoles(nav, elevation, all);
   ComputeClearance(nav);
   return nav;
 }
@@ -136,6 +170,46 @@ void UpdateNavigationGrid(NavigationGrid& nav, const terrain::ElevationMap& elev
     if (box.Empty()) continue;
     ApplyTerrain(nav, elevation, options, box);
     if (lifelong != nullptr) ApplyBodyColumn(nav, elevation, *lifelong, options, box);
+  }
+  for (const Region& region : regions) {
+    const CellBox box = CellsOf(nav.grid, region);
+    if (!box.Empty()) FillSmallHoles(nav, elevation, Grown(box, nav.grid));
+  }
+  ComputeClearance(nav);
+}
+
+}  // namespace exomap::core::planning
+
+namespace exomap::core::planning {
+namespace {
+
+// Marks the unobserved cells within `radius` of segment ab.
+void MarkSegment(NavigationGrid& nav, const terrain::ElevationMap& elevation,
+                 const Eigen::Vector2d& a, const Eigen::Vector2d& b, double radius) {
+  const terrain::GridGeometry& g = nav.grid;
+  const Eigen::Vector2d lo = a.cwiseMin(b).array() - radius, hi = a.cwiseMax(b).array() + radius;
+  const CellBox box = CellsOf(g, {lo, hi});
+  const Eigen::Vector2d ab = b - a;
+  const double length2 = ab.squaredNorm();
+  for (int row = box.row0; row <= box.row1; ++row) {
+    for (int col = box.col0; col <= box.col1; ++col) {
+      const int64_t i = g.Index(col, row);
+      if (elevation.IsKnown(i)) continue;
+      const Eigen::Vector2d p = g.CenterOf(col, row);
+      const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+      if ((a + t * ab - p).norm() <= radius) nav.free[i] = 1;
+    }
+  }
+}
+
+}  // namespace
+
+void MarkWalkedCells(NavigationGrid& nav, const terrain::ElevationMap& elevation,
+                     const std::vector<std::vector<Eigen::Vector2d>>& walked, double radius) {
+  for (const std::vector<Eigen::Vector2d>& line : walked) {
+    for (size_t k = 0; k < line.size(); ++k) {
+      MarkSegment(nav, elevation, line[k], line[k + 1 < line.size() ? k + 1 : k], radius);
+    }
   }
   ComputeClearance(nav);
 }

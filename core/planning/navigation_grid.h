@@ -48,4 +48,12 @@ void UpdateNavigationGrid(NavigationGrid& nav, const terrain::ElevationMap& elev
                           const octomap::OcTree* lifelong, const std::vector<Region>& regions,
                           const PlannerOptions& options);
 
+// Marks free the unobserved cells within `radius` of the walked polylines (the merged
+// sessions' trajectories, map frame): the exoskeleton stood there, though no camera saw
+// that floor (it looks ahead, not down, so the floor under and just ahead of the start of a
+// walk is never observed). Observed cells keep what the terrain says, so an obstacle seen
+// later on a walked path still blocks it. Recomputes the clearance.
+void MarkWalkedCells(NavigationGrid& nav, const terrain::ElevationMap& elevation,
+                     const std::vector<std::vector<Eigen::Vector2d>>& walked, double radius);
+
 }  // namespace exomap::core::planning

@@ -106,14 +106,19 @@ class Roadmap {  // immutable after Build/Repaired; Plan is const and thread-saf
   double GroundZ(double x, double y) const;
   std::vector<Waypoint> ToWaypoints(const std::vector<Eigen::Vector2d>& points) const;
   std::vector<Eigen::Vector2d> Shortcut(std::vector<Eigen::Vector2d> points) const;
-  // Lattice path from p to the nearest cell a milestone stands on (start and milestone
-  // excluded), validated; nullopt when there is none within a few query radii.
+  // Lattice path from p to the nearest cell a milestone stands on (`via`: the points between
+  // p and the milestone), validated; nullopt when there is none within LatticeReachCells().
   struct LatticeLink {
     int32_t milestone;
     double length;
     std::vector<Eigen::Vector2d> via;
   };
   std::optional<LatticeLink> LinkAlongLattice(const Eigen::Vector2d& p) const;
+  // A validated lattice path from start to goal within LatticeReachCells(), or nullopt.
+  std::optional<std::vector<Eigen::Vector2d>> DirectAlongLattice(const Eigen::Vector2d& start,
+                                                                 const Eigen::Vector2d& goal) const;
+  // Cells a lattice fallback search may expand: a square of three query radii.
+  int64_t LatticeReachCells() const;
 
   PlannerOptions options_;
   NavigationGrid grid_;

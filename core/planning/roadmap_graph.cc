@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <queue>
 
 namespace exomap::core::planning {
 namespace {
@@ -72,6 +74,61 @@ void BuildBuckets(RoadmapGraph& graph, const Eigen::Vector2d& area_min,
   }
 }
 
+// Dijkstra over the graph from `source`: metres to every milestone (infinity if unreachable).
+std::vector<float> GraphDistances(const RoadmapGraph& graph, int32_t source) {
+  std::vector<float> d(graph.milestones.size(), std::numeric_limits<float>::infinity());
+  using Entry = std::pair<float, int32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  d[source] = 0;
+  open.push({0.0f, source});
+  while (!open.empty()) {
+    const auto [du, u] = open.top();
+    open.pop();
+    if (du > d[u]) continue;
+    for (int64_t j = graph.offsets[u]; j < graph.offsets[u + 1]; ++j) {
+      const int32_t v = graph.neighbors[j];
+      if (du + graph.lengths[j] < d[v]) {
+        d[v] = du + graph.lengths[j];
+        open.push({d[v], v});
+      }
+    }
+  }
+  return d;
+}
+
+// Farthest-point landmarks in the largest component.
+void ChooseLandmarks(RoadmapGraph& graph, int count) {
+  const size_t n = graph.milestones.size();
+  graph.landmark_count = 0;
+  graph.landmark_distance.clear();
+  if (n == 0) return;
+  // Landmarks serve the largest component (the building's main floor).
+  std::vector<int32_t> size(graph.component_count, 0);
+  for (int32_t c : graph.component) ++size[c];
+  const int32_t largest = static_cast<int32_t>(std::max_element(size.begin(), size.end()) - size.begin());
+  const int32_t first = static_cast<int32_t>(
+      std::find(graph.component.begin(), graph.component.end(), largest) - graph.component.begin());
+  std::vector<float> nearest(n, std::numeric_limits<float>::infinity());
+  std::vector<float> d = GraphDistances(graph, first);
+  for (int l = 0; l < count; ++l) {
+    // The milestone farthest from the landmarks chosen so far (from `first` at the start).
+    int32_t next = -1;
+    float best = -1;
+    const std::vector<float>& from = l == 0 ? d : nearest;
+    for (size_t v = 0; v < n; ++v) {
+      if (std::isfinite(from[v]) && from[v] > best) {
+        best = from[v];
+        next = static_cast<int32_t>(v);
+      }
+    }
+    if (next < 0 || best <= 0) break;
+    d = GraphDistances(graph, next);
+    for (size_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], d[v]);
+    graph.landmark_distance.insert(graph.landmark_distance.end(), d.begin(), d.end());
+    ++graph.landmark_count;
+  }
+}
+
 }  // namespace
 
 std::vector<int32_t> RoadmapGraph::Nearest(const Eigen::Vector2d& p, int k, double radius) const {
@@ -114,6 +171,8 @@ RoadmapGraph MakeRoadmapGraph(std::vector<Milestone> milestones,
   BuildAdjacency(graph, edges);
   graph.component = ConnectedComponents(graph.milestones.size(), edges, &graph.component_count);
   BuildBuckets(graph, area_min, area_max, bucket_size);
+  constexpr int kLandmarks = 12;
+  if (!edges.empty()) ChooseLandmarks(graph, kLandmarks);
   return graph;
 }
 

@@ -28,6 +28,11 @@ struct RoadmapGraph {
   std::vector<int64_t> bucket_offsets;  // bucket_cols * bucket_rows + 1
   std::vector<int32_t> bucket_items;    // milestone ids per bucket
 
+  // ALT landmarks: graph distances from landmark_count milestones spread by farthest-point
+  // selection, landmark_distance[l * milestones.size() + v] (infinity when unreachable).
+  int landmark_count = 0;
+  std::vector<float> landmark_distance;
+
   int64_t edge_count() const { return static_cast<int64_t>(neighbors.size()) / 2; }
   Eigen::Vector2d Position(int32_t id) const { return {milestones[id].x, milestones[id].y}; }
 

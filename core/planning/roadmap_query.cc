@@ -53,8 +53,26 @@ std::optional<std::vector<int32_t>> SearchGraph(const RoadmapGraph& graph,
   std::vector<int32_t> parent(n + 1, -1);
   std::vector<uint8_t> closed(n + 1, 0);
   for (const Link& l : to) to_goal[l.milestone] = l.length;
+  // ALT bound per landmark: the graph distance to any goal link is at least the gap between
+  // the landmark's distance to v and the range of its distances to the goal links.
+  const int landmarks = graph.landmark_count;
+  std::vector<float> lo(landmarks, kInf), hi(landmarks, -kInf);
+  for (int l = 0; l < landmarks; ++l) {
+    for (const Link& t : to) {
+      const float d = graph.landmark_distance[static_cast<int64_t>(l) * n + t.milestone];
+      lo[l] = std::min(lo[l], d);
+      hi[l] = std::max(hi[l], d);
+    }
+  }
   auto h = [&](int32_t v) {
-    return v == goal_node ? 0.0f : static_cast<float>((graph.Position(v) - goal).norm());
+    if (v == goal_node) return 0.0f;
+    float bound = static_cast<float>((graph.Position(v) - goal).norm());
+    for (int l = 0; l < landmarks; ++l) {
+      if (!std::isfinite(hi[l])) continue;  // the landmark lies in another component
+      const float x = graph.landmark_distance[static_cast<int64_t>(l) * n + v];
+      bound = std::max(bound, std::max(lo[l] - x, x - hi[l]));
+    }
+    return bound;
   };
   using Entry = std::pair<float, int32_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
@@ -97,36 +115,88 @@ double PathLength(const std::vector<Eigen::Vector2d>& points) {
 
 }  // namespace
 
+namespace {
+
+// The lattice path from p to the nearest cell where is_goal holds (within max_cells cells),
+// as points p, cell centres..., end_of(goal cell); nullopt unless every motion is valid.
+template <typename IsGoal, typename EndOf>
+std::optional<std::vector<Eigen::Vector2d>> LatticeChain(const GridAStar& lattice,
+                                                         const FootprintChecker& checker,
+                                                         const Eigen::Vector2d& p,
+                                                         const IsGoal& is_goal, const EndOf& end_of,
+                                                         int64_t max_cells) {
+  const int radius = static_cast<int>(std::sqrt(static_cast<double>(max_cells)) / 2) + 1;
+  const GridAStarResult path = lattice.SearchUntil(p, is_goal, max_cells, radius);
+  if (!path.found) return std::nullopt;
+  const terrain::GridGeometry& g = lattice.grid();
+  const Eigen::Vector2i last = g.CellOf(path.path.back().x(), path.path.back().y());
+  std::vector<Eigen::Vector2d> chain{p};
+  chain.insert(chain.end(), path.path.begin(), path.path.end());
+  chain.push_back(end_of(g.Index(last.x(), last.y())));
+  for (size_t i = 1; i < chain.size(); ++i) {
+    if (!checker.IsMotionValid(chain[i - 1], chain[i])) return std::nullopt;
+  }
+  return chain;
+}
+
+}  // namespace
+
+int64_t Roadmap::LatticeReachCells() const {
+  const double reach = 3 * options_.query_radius / grid_.grid.resolution;
+  return static_cast<int64_t>(reach * reach);
+}
+
 std::optional<Roadmap::LatticeLink> Roadmap::LinkAlongLattice(const Eigen::Vector2d& p) const {
   if (!lattice_) return std::nullopt;
-  const double reach = 3 * options_.query_radius / grid_.grid.resolution;
-  const GridAStarResult path = lattice_->SearchUntil(
-      p, [this](int64_t cell) { return occupant_[cell] >= 0; },
-      static_cast<int64_t>(reach * reach));
-  if (!path.found) return std::nullopt;
-  const Eigen::Vector2i c = grid_.grid.CellOf(path.path.back().x(), path.path.back().y());
-  LatticeLink link{occupant_[grid_.grid.Index(c.x(), c.y())], 0, path.path};
-  Eigen::Vector2d previous = p;
-  for (const Eigen::Vector2d& q : link.via) {
-    if (!checker_.IsMotionValid(previous, q)) return std::nullopt;
-    link.length += (q - previous).norm();
-    previous = q;
-  }
-  const Eigen::Vector2d m = graph_.Position(link.milestone);
-  if (!checker_.IsMotionValid(previous, m)) return std::nullopt;
-  link.length += (m - previous).norm();
+  int32_t milestone = -1;
+  const auto chain = LatticeChain(
+      *lattice_, checker_, p, [this](int64_t cell) { return occupant_[cell] >= 0; },
+      [this, &milestone](int64_t cell) {
+        milestone = occupant_[cell];
+        return graph_.Position(milestone);
+      },
+      LatticeReachCells());
+  if (!chain) return std::nullopt;
+  LatticeLink link{milestone, 0, {chain->begin() + 1, chain->end() - 1}};
+  for (size_t i = 1; i < chain->size(); ++i) link.length += ((*chain)[i] - (*chain)[i - 1]).norm();
   return link;
+}
+
+std::optional<std::vector<Eigen::Vector2d>> Roadmap::DirectAlongLattice(const Eigen::Vector2d& start,
+                                                                        const Eigen::Vector2d& goal) const {
+  if (!lattice_) return std::nullopt;
+  const Eigen::Vector2i t = grid_.grid.CellOf(goal.x(), goal.y());
+  if (!grid_.grid.Contains(t.x(), t.y())) return std::nullopt;
+  const int64_t target = grid_.grid.Index(t.x(), t.y());
+  return LatticeChain(
+      *lattice_, checker_, start, [target](int64_t cell) { return cell == target; },
+      [&goal](int64_t) { return goal; }, LatticeReachCells());
 }
 
 std::vector<Eigen::Vector2d> Roadmap::Shortcut(std::vector<Eigen::Vector2d> points) const {
   if (points.size() < 3) return points;
+  const size_t last = points.size() - 1;
+  auto valid = [&](size_t a, size_t b) { return checker_.IsMotionValid(points[a], points[b]); };
   std::vector<Eigen::Vector2d> out{points.front()};
   size_t i = 0;
-  while (i + 1 < points.size()) {
-    size_t j = i + 1;  // extend the straight motion from points[i] while it stays valid
-    while (j + 1 < points.size() && checker_.IsMotionValid(points[i], points[j + 1])) ++j;
-    out.push_back(points[j]);
-    i = j;
+  while (i < last) {
+    // Gallop outwards from i while the straight motion stays valid, then bisect the gap
+    // between the farthest valid and the first invalid point (consecutive points are valid).
+    size_t good = i + 1, bad = last + 1;
+    for (size_t step = 2; good < last; step *= 2) {
+      const size_t probe = std::min(last, i + step);
+      if (!valid(i, probe)) {
+        bad = probe;
+        break;
+      }
+      good = probe;
+    }
+    while (bad - good > 1 && bad <= last) {
+      const size_t mid = (good + bad) / 2;
+      (valid(i, mid) ? good : bad) = mid;
+    }
+    out.push_back(points[good]);
+    i = good;
   }
   return out;
 }
@@ -147,11 +217,23 @@ PlannedPath Roadmap::Plan(const Eigen::Vector2d& start, const Eigen::Vector2d& g
     return finish(PlanStatus::kGoalNotTraversable,
                   Describe("the body does not fit on walkable ground at the goal", goal));
   }
+  if (Clock::now() > deadline) {
+    return finish(PlanStatus::kDeadlineExceeded, "the deadline had passed before planning began");
+  }
   std::vector<Eigen::Vector2d> points{start, goal};
   if (!checker_.IsMotionValid(start, goal)) {
     std::vector<Link> from = LinksOf(start, graph_, checker_, options_);
     std::vector<Link> to = LinksOf(goal, graph_, checker_, options_);
     std::vector<Eigen::Vector2d> from_via, to_via;  // lattice detours when nothing is in sight
+    if (from.empty() || to.empty()) {
+      if (auto direct = DirectAlongLattice(start, goal)) {  // both in a pocket without milestones
+        points = Shortcut(std::move(*direct));
+        out.status = PlanStatus::kOk;
+        out.length = PathLength(points);
+        out.waypoints = ToWaypoints(points);
+        return out;
+      }
+    }
     if (from.empty()) {
       if (const auto link = LinkAlongLattice(start)) {
         from.push_back({link->milestone, static_cast<float>(link->length)});

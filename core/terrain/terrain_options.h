@@ -12,11 +12,13 @@ struct TerrainOptions {
   double stride = 0.4;     // s*: nominal maximum stride; traversability neighbourhood radius
   double max_step = 0.15;  // h*: the highest step the exoskeleton can take
   // A cell more than this above the lowest ground within a stride is an obstacle (a wall,
-  // a cabinet, a door frame): its traversability is 0, and it does not count against the
-  // ground beside it, which the planner's body check keeps the body off anyway. Without
-  // this a 0.9 m door would be closed by the 0.4 m stride window of both its frames. Must
-  // exceed max_step; infinity gives the paper's plain rule.
-  double obstacle_height = 0.2;
+  // a cabinet, a door frame, a step too high to take): its traversability is 0, and it
+  // does not count against the ground beside it, which the planner's footprint check keeps
+  // the body off anyway. Without this a 0.9 m door would be closed by the 0.4 m stride
+  // window of both its frames, and a wall's foot (cells holding only its lowest points)
+  // would make a 0.4 m band beside every wall untraversable. Just above max_step by
+  // default (1 cm for depth noise); must exceed it; infinity gives the paper's plain rule.
+  double obstacle_height = 0.16;
   // Overhang filter grids, coarse to fine; the last should equal `cell`. Each grid is
   // aligned to multiples of its resolution in the map frame (so a crop filters the same).
   std::vector<double> overhang_resolutions = {0.8, 0.4, 0.2, 0.1, 0.05};

@@ -9,7 +9,6 @@
 #include "server/map_view.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
-#include "server/snapshot_loader.h"
 
 namespace exomap::server {
 namespace {
@@ -25,26 +24,6 @@ void ToProto(const core::MapVersionInfo& in, v1::MapVersion* out) {
   out->set_active(in.active);
   out->set_has_octree(std::count(in.blob_names.begin(), in.blob_names.end(),
                                  core::kLifelongOctreeBlob) > 0);
-}
-
-// Makes the store's head what queries see; a version whose terrain cannot be loaded is
-// served with its poses only (as at daemon start).
-void PublishHead(ServiceContext& ctx, const core::MapState& head, const std::string& kind) {
-  MapEvent event;
-  event.version = head.version;
-  event.kind = kind;
-  core::StatusOr<std::shared_ptr<const MapSnapshot>> snapshot =
-      LoadSnapshot(*ctx.maps, *ctx.store, head);
-  if (snapshot.ok()) {
-    ctx.map_view->Publish(std::move(snapshot).value(), std::move(event));
-    return;
-  }
-  spdlog::error("cannot load the terrain of map version {}: {}", head.version,
-                snapshot.status().message());
-  auto poses_only = std::make_shared<MapSnapshot>();
-  poses_only->version = head.version;
-  poses_only->state = head;
-  ctx.map_view->Publish(std::move(poses_only), std::move(event));
 }
 
 // Tells watchers of the rolled-back sessions that their merge is undone.
@@ -92,7 +71,7 @@ grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& requ
                             ", but the merge index could not be rebuilt (restart exomapd): " +
                             reloaded.message());
     }
-    PublishHead(ctx, ctx.merge_job->head(), "rolled_back");
+    ctx.merge_job->PublishHead("rolled_back", "", {});
     return core::Status::Ok();
   });
   if (!status.ok()) return ToGrpcStatus(status);

@@ -42,9 +42,9 @@ std::vector<PlacedScan> SessionScans(int k) {
 }
 
 struct Fixture {
-  std::vector<std::vector<PlacedScan>> scans;                 // per session
-  std::vector<std::unique_ptr<octomap::OcTree>> sessions;     // O_c per session
-  std::vector<std::unique_ptr<octomap::OcTree>> lifelong;     // O_l after session k
+  std::vector<std::vector<PlacedScan>> scans;              // per session
+  std::vector<std::unique_ptr<octomap::OcTree>> sessions;  // O_c per session
+  std::vector<std::unique_ptr<octomap::OcTree>> lifelong;  // O_l after session k
 };
 
 Fixture& Get() {
@@ -113,7 +113,13 @@ void BM_ReplayAfterMove(benchmark::State& state) {
     benchmark::DoNotOptimize(r->lifelong);
   }
 }
-BENCHMARK(BM_ReplayAfterMove)->Arg(1)->Arg(2)->Arg(4)->Arg(8)->Arg(12)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReplayAfterMove)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->Arg(12)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace exomap::core::change

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -41,11 +42,11 @@ ChangeOptions g_change_options;  // set from the command line
 
 struct SessionData {
   sim::ScenarioSession spec;
-  core::Session session;    // with keyframe clouds, read back from the bundle
-  sim::Trajectory truth;    // world-frame base poses per vertex
-  sim::World world;         // the world during the walk
-  bool merged = false;      // false: its octree uses ground-truth poses
-  OcTreePtr octree;         // map frame
+  core::Session session;  // with keyframe clouds, read back from the bundle
+  sim::Trajectory truth;  // world-frame base poses per vertex
+  sim::World world;       // the world during the walk
+  bool merged = false;    // false: its octree uses ground-truth poses
+  OcTreePtr octree;       // map frame
 };
 
 struct ScenarioData {
@@ -131,8 +132,8 @@ core::Status BuildOctrees(ScenarioData* data, bool ground_truth_poses) {
     for (size_t i = 0; i < header.vertices.size(); ++i) index[header.vertices[i].id] = i;
     std::vector<core::change::PlacedScan> scans;
     for (const auto& kf : s.session.keyframes) {
-      scans.push_back(core::change::PlaceKeyframeScan(
-          VertexPose(*data, s, index.at(kf.vertex_id)), header.camera.T_base_camera, kf.cloud));
+      scans.push_back(core::change::PlaceKeyframeScan(VertexPose(*data, s, index.at(kf.vertex_id)),
+                                                      header.camera.T_base_camera, kf.cloud));
     }
     auto tree = core::change::BuildSessionOctree(scans, {});
     if (!tree.ok()) return tree.status();
@@ -159,8 +160,8 @@ core::StatusOr<Eigen::Isometry3d> FirstWorldTMap(const std::filesystem::path& ou
 // `reuse`), and reads the bundles and their ground truth back.
 core::StatusOr<ScenarioData> Prepare(const std::string& name, uint64_t seed,
                                      const std::filesystem::path& out, bool reuse) {
-  auto spec = sim::LoadScenario(std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios" /
-                                name);
+  auto spec =
+      sim::LoadScenario(std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios" / name);
   if (!spec.ok()) return spec.status();
   auto worlds = WorldsDuring(*spec);
   if (!worlds.ok()) return worlds.status();
@@ -203,26 +204,95 @@ Eigen::AlignedBox3f Bounds(const std::vector<const SessionData*>& sessions, doub
   return box;
 }
 
+// The ground-truth change points whose voxel both octrees observed (known, free or not).
+sim::ChangeCloud ObservedByBoth(const ScenarioData& data, const sim::ChangeCloud& gt,
+                                const octomap::OcTree& a, const octomap::OcTree& b) {
+  const Eigen::Isometry3f map_T_world = data.world_T_map.inverse().cast<float>();
+  sim::ChangeCloud seen;
+  for (size_t i = 0; i < gt.points.size(); ++i) {
+    const Eigen::Vector3f m = map_T_world * gt.points[i];
+    if (a.search(m.x(), m.y(), m.z()) && b.search(m.x(), m.y(), m.z())) {
+      seen.points.push_back(gt.points[i]);
+      seen.labels.push_back(gt.labels[i]);
+    }
+  }
+  return seen;
+}
+
 void TableII(const ScenarioData& data, const char* poses) {
-  std::printf("\nTable II (%s, octrees from %s poses): precision recall F-score Chamfer[m] "
-              "| detected in/out of region | time[s]\n",
-              data.name.c_str(), poses);
+  std::printf(
+      "\nTable II (%s, octrees from %s poses): precision recall F-score Chamfer[m] "
+      "| precision recall over ground truth both octrees observed | detected in/out of "
+      "region | time[s]\n",
+      data.name.c_str(), poses);
   for (const auto& p : data.sessions) {
     for (const auto& c : data.sessions) {
       if (p.spec.area != c.spec.area || p.spec.day == c.spec.day) continue;
       auto r = core::change::DetectChanges(p.octree.get(), *c.octree, g_change_options);
       if (!r.ok()) continue;
       const auto gt = sim::ChangedSurfaces(p.world, c.world, 0.01, Bounds({&p, &c}));
-      auto e = core::EvaluateChanges(ToWorld(data, *r->added), ToWorld(data, *r->removed),
-                                     gt.points, gt.labels);
-      if (!e.ok()) continue;
+      const auto added = ToWorld(data, *r->added), removed = ToWorld(data, *r->removed);
+      auto e = core::EvaluateChanges(added, removed, gt.points, gt.labels);
+      const auto seen = ObservedByBoth(data, gt, *p.octree, *c.octree);
+      auto o = core::EvaluateChanges(added, removed, seen.points, seen.labels);
+      if (!e.ok() || !o.ok()) continue;
       const auto& a = e->all;
-      std::printf("  %-8s -> %-8s %5.1f %% %5.1f %% %5.1f %% %.3f | %zu / %zu | %.2f%s%s\n",
-                  p.spec.name.c_str(), c.spec.name.c_str(), 100 * a.precision, 100 * a.recall,
-                  100 * a.f_score, a.chamfer, a.detected, a.outside_region, r->seconds,
-                  p.merged ? "" : " [prior: gt poses]", c.merged ? "" : " [current: gt poses]");
+      std::printf(
+          "  %-8s -> %-8s %5.1f %% %5.1f %% %5.1f %% %.3f | %5.1f %% %5.1f %% (%zu of %zu)"
+          " | %zu / %zu | %.2f%s%s\n",
+          p.spec.name.c_str(), c.spec.name.c_str(), 100 * a.precision, 100 * a.recall,
+          100 * a.f_score, a.chamfer, 100 * o->all.precision, 100 * o->all.recall,
+          seen.points.size(), gt.points.size(), a.detected, a.outside_region, r->seconds,
+          p.merged ? "" : " [prior: gt poses]", c.merged ? "" : " [current: gt poses]");
     }
   }
+}
+
+// Folds the sessions' octrees in merge order and scores the result against `world`.
+// The sessions' submap points (map frame, their octree poses) that fall in an occupied
+// voxel of `lifelong`: the merged point-cloud map with the change-detected parts removed.
+std::vector<Eigen::Vector3f> KeptCloudPoints(const ScenarioData& data,
+                                             const std::vector<const SessionData*>& sessions,
+                                             const octomap::OcTree& lifelong) {
+  std::vector<Eigen::Vector3f> kept;
+  for (const auto* s : sessions) {
+    const auto& header = s->session.header;
+    std::map<int64_t, size_t> index;
+    for (size_t i = 0; i < header.vertices.size(); ++i) index[header.vertices[i].id] = i;
+    for (const auto& kf : s->session.keyframes) {
+      const auto scan = core::change::PlaceKeyframeScan(
+          VertexPose(data, *s, index.at(kf.vertex_id)), header.camera.T_base_camera, kf.cloud);
+      for (const auto& p : scan.points) {
+        const octomap::OcTreeNode* node = lifelong.search(p.x(), p.y(), p.z());
+        if (node && lifelong.isNodeOccupied(node)) kept.push_back(p);
+      }
+    }
+  }
+  return kept;
+}
+
+// Points below the band of 15 cm under the lowest ceiling. The simulator's surface sampling
+// leaves the ceilings out (SampleSurfaces gives a 7 x 8 m office floor 1.6 M points and its
+// ceiling none), so ceiling points would be scored against the nearest wall.
+std::vector<Eigen::Vector3f> BelowCeiling(const std::vector<Eigen::Vector3f>& points,
+                                          const sim::World& world) {
+  double ceiling = std::numeric_limits<double>::infinity();
+  for (const auto& r : world.rooms) {
+    if (r.has_ceiling) ceiling = std::min(ceiling, r.ceiling_z);
+  }
+  std::vector<Eigen::Vector3f> below;
+  for (const auto& p : points) {
+    if (p.z() < ceiling - 0.15) below.push_back(p);
+  }
+  return below;
+}
+
+void PrintQuality(const char* what, const std::vector<Eigen::Vector3f>& points,
+                  const std::vector<Eigen::Vector3f>& gt) {
+  auto q = core::EvaluateMap(points, gt);
+  if (!q.ok()) return;
+  std::printf("      %-34s %.3f  %.3f  %.3f  %.3f  (%zu points)\n", what, q->mean, q->median,
+              q->max, q->p90, q->points);
 }
 
 // Folds the sessions' octrees in merge order and scores the result against `world`.
@@ -233,10 +303,15 @@ void MapRow(const ScenarioData& data, const std::vector<const SessionData*>& ses
   auto lifelong = core::change::ReplayLifelong(nullptr, chain, g_change_options);
   if (!lifelong.ok()) return;
   const auto gt = sim::SampleSurfaces(sim::BuildMesh(world), 0.01, Bounds(sessions, 6.0));
-  auto q = core::EvaluateMap(ToWorld(data, *lifelong->lifelong), gt);
-  if (!q.ok()) return;
-  std::printf("  %-40s %.3f  %.3f  %.3f  %.3f  (%zu voxels)\n", label.c_str(), q->mean, q->median,
-              q->max, q->p90, q->points);
+  const auto voxels = ToWorld(data, *lifelong->lifelong);
+  auto cloud = KeptCloudPoints(data, sessions, *lifelong->lifelong);
+  const Eigen::Isometry3f T = data.world_T_map.cast<float>();
+  for (auto& p : cloud) p = T * p;
+  std::printf("  %s\n", label.c_str());
+  PrintQuality("voxel centres", voxels, gt);
+  PrintQuality("voxel centres below ceiling band", BelowCeiling(voxels, world), gt);
+  PrintQuality("cloud points in occupied voxels", cloud, gt);
+  PrintQuality("  ... below ceiling band", BelowCeiling(cloud, world), gt);
 }
 
 void TableIII(const ScenarioData& data, const char* poses) {
@@ -255,8 +330,7 @@ void TableIII(const ScenarioData& data, const char* poses) {
   if (by_day.size() > 1) MapRow(data, all, all.back()->world, names(all));
 }
 
-int Run(const std::string& name, uint64_t seed, const std::filesystem::path& keep,
-        bool gt_only) {
+int Run(const std::string& name, uint64_t seed, const std::filesystem::path& keep, bool gt_only) {
   const auto out = keep.empty() ? std::filesystem::temp_directory_path() /
                                       ("exomap_tables_" + name + "_" + std::to_string(getpid()))
                                 : keep / name;
@@ -298,7 +372,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--keep")) keep = argv[i + 1];
     auto& o = exomap::g_change_options;
     if (!std::strcmp(argv[i], "--min-blob")) o.min_blob_voxels = std::stoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--min-occupied")) o.min_occupied_probability = std::stod(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--min-occupied"))
+      o.min_occupied_probability = std::stod(argv[i + 1]);
     if (!std::strcmp(argv[i], "--max-free")) o.max_free_probability = std::stod(argv[i + 1]);
   }
   int status = 0;

@@ -126,6 +126,7 @@ int Measure(const std::filesystem::path& path, const std::string& mode) {
               mode.c_str(), before, PeakRssMiB(), r->diagnostics.seconds.total,
               static_cast<long long>(st.stats().blob_reads - reads_before), held.size(),
               held_bytes / 1048576.0);
+  std::fflush(stdout);  // the child leaves by _exit, which does not flush
   return 0;
 }
 

@@ -204,6 +204,8 @@ void BM_RoadmapPlan(benchmark::State& state) {
   state.counters["milestones_added"] = static_cast<double>(w.roadmap->stats().milestones - milestones0);
   state.counters["milestones"] = static_cast<double>(w.roadmap->stats().milestones);
   state.counters["build_s"] = w.roadmap->stats().build_seconds;
+  state.counters["bridges"] = static_cast<double>(w.roadmap->stats().bridges);
+  state.counters["components"] = static_cast<double>(w.roadmap->stats().components);
 }
 BENCHMARK(BM_RoadmapPlan)->Iterations(1)->Unit(benchmark::kMillisecond);
 
@@ -305,6 +307,7 @@ void BM_Repair(benchmark::State& state) {
     if (best.found && path.status == PlanStatus::kOk && path.length > 1.05 * best.length) ++over;
   }
   state.counters["repair_ms"] = repaired->stats().build_seconds * 1000;
+  state.counters["bridges"] = static_cast<double>(repaired->stats().bridges);
   state.counters["kept_milestones"] = static_cast<double>(repaired->stats().kept_milestones);
   state.counters["milestones"] = static_cast<double>(repaired->stats().milestones);
   state.counters["missed_vs_astar"] = missed;

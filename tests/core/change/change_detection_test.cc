@@ -183,6 +183,27 @@ TEST(ChangeDetectionTest, AddedNeedsPriorFreeNotUnknown) {
   EXPECT_TRUE(Occupied(*result->lifelong, {0.625, 0.625, 0.625}));
 }
 
+TEST(ChangeDetectionTest, EvidenceThresholdsIgnoreWeaklyFreeVoxels) {
+  std::vector<Eigen::Vector3i> blob;
+  for (int x = 2; x < 5; ++x)
+    for (int y = 2; y < 5; ++y) blob.push_back({x, y, 3});
+  auto prior = Block(8, blob);
+  auto current = Block(8, {});
+  for (const auto& v : blob) {  // seen free by a single ray only: p = 0.4
+    current->setNodeValue(0.025 + 0.05 * v.x(), 0.025 + 0.05 * v.y(), 0.025 + 0.05 * v.z(),
+                          octomap::logodds(0.4));
+  }
+  auto lenient = DetectChanges(prior.get(), *current, ChangeOptions{});
+  auto strict = DetectChanges(prior.get(), *current, ChangeOptions{.max_free_probability = 0.25});
+  ASSERT_TRUE(lenient.ok() && strict.ok());
+  EXPECT_EQ(lenient->counts.removed, 9u);
+  EXPECT_EQ(strict->counts.removed, 0u);
+  EXPECT_FALSE(DetectChanges(prior.get(), *current,
+                             ChangeOptions{.min_occupied_probability = 0.4,
+                                           .max_free_probability = 0.6})
+                   .ok());
+}
+
 TEST(ChangeDetectionTest, FirstSessionBecomesTheLifelongMap) {
   auto current = Block(8, {{1, 1, 1}, {4, 4, 4}});
   auto result = DetectChanges(nullptr, *current, ChangeOptions{});
@@ -214,6 +235,46 @@ TEST(ChangeDetectionTest, ReplayEqualsStepByStepUpdates) {
   EXPECT_EQ(ExportBinaryOctree(*partial->lifelong), ExportBinaryOctree(*step3->lifelong));
   EXPECT_EQ(replay->counts.removed, step3->counts.removed);
   EXPECT_FALSE(ReplayLifelong(nullptr, {}, {}).ok());
+}
+
+}  // namespace
+}  // namespace exomap::core::change
+
+namespace exomap::core::change {
+namespace {
+
+// A 3 x 3 column of `height` voxels, occupied, in a tree that knows nothing else.
+std::unique_ptr<octomap::OcTree> BoxColumn(int height) {
+  auto tree = std::make_unique<octomap::OcTree>(0.05);
+  for (int x = 0; x < 3; ++x)
+    for (int y = 0; y < 3; ++y)
+      for (int z = 0; z < height; ++z)
+        tree->setNodeValue(0.025 + 0.05 * x, 0.025 + 0.05 * y, 0.025 + 0.05 * z,
+                           tree->getClampingThresMaxLog());
+  tree->updateInnerOccupancy();
+  return tree;
+}
+
+TEST(ChangeDetectionTest, TheUnseenTopOfARemovedBoxGoesWithIt) {
+  auto prior = BoxColumn(12);  // a 60 cm box
+  auto current = std::make_unique<octomap::OcTree>(0.05);
+  for (int x = 0; x < 3; ++x)  // the new session sees only its lower 20 cm free
+    for (int y = 0; y < 3; ++y)
+      for (int z = 0; z < 4; ++z)
+        current->setNodeValue(0.025 + 0.05 * x, 0.025 + 0.05 * y, 0.025 + 0.05 * z,
+                              current->getClampingThresMinLog());
+  current->updateInnerOccupancy();
+  const Eigen::Vector3f top(0.075f, 0.075f, 0.575f);
+
+  auto whole = DetectChanges(prior.get(), *current, ChangeOptions{});
+  ASSERT_TRUE(whole.ok());
+  EXPECT_EQ(whole->counts.removed, 3u * 3u * 12u);
+  EXPECT_FALSE(Occupied(*whole->lifelong, top)) << "no floating remnant of the box";
+
+  auto plain = DetectChanges(prior.get(), *current, ChangeOptions{.remove_resting_on_removed = false});
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->counts.removed, 3u * 3u * 4u);
+  EXPECT_TRUE(Occupied(*plain->lifelong, top)) << "the plain rule keeps what O_c never saw";
 }
 
 }  // namespace

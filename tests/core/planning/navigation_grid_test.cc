@@ -59,15 +59,20 @@ TEST(NavigationGridTest, OverhangIsJudgedAgainstTheLocalGround) {
 
 TEST(NavigationGridTest, UnknownAndUntraversableCellsAreNotFree) {
   terrain::ElevationMap map = FlatFloor();
-  const int64_t unknown = map.grid.Index(10, 10), steep = map.grid.Index(20, 20);
-  map.elevation[unknown] = terrain::kUnknown;
-  map.traversability[unknown] = terrain::kUnknown;
+  // A 4 x 4 cell unobserved patch: too wide for the small-hole filling to close.
+  for (int row = 10; row < 14; ++row) {
+    for (int col = 10; col < 14; ++col) {
+      map.elevation[map.grid.Index(col, row)] = terrain::kUnknown;
+      map.traversability[map.grid.Index(col, row)] = terrain::kUnknown;
+    }
+  }
+  const int64_t unknown = map.grid.Index(11, 11), steep = map.grid.Index(20, 20);
   map.traversability[steep] = 0.0f;  // a step reaching h*
   const NavigationGrid nav = BuildNavigationGrid(map, nullptr, PlannerOptions{});
   EXPECT_FALSE(nav.free[unknown]);
   EXPECT_FALSE(nav.free[steep]);
   EXPECT_TRUE(nav.free[map.grid.Index(30, 30)]);
-  EXPECT_FLOAT_EQ(nav.clearance[map.grid.Index(10, 11)], 0.05f);
+  EXPECT_FLOAT_EQ(nav.clearance[map.grid.Index(11, 14)], 0.05f);
   EXPECT_FLOAT_EQ(nav.clearance[map.grid.Index(0, 40)], 0.05f);  // the grid's edge counts
 }
 

@@ -48,8 +48,12 @@ TEST(TraversabilityTest, TenCentimetreStepIsTraversable) {
 
 TEST(TraversabilityTest, ThirtyCentimetreStepIsNotTraversable) {
   const ElevationMap map = StepMap(0.30);
-  EXPECT_FLOAT_EQ(TraversabilityAt(map, 1.99, 2.0), 0.0f);
+  // The riser and the platform's rim are obstacles: no footprint may cover them...
+  EXPECT_FLOAT_EQ(TraversabilityAt(map, 2.02, 2.0), 0.0f);
   EXPECT_FLOAT_EQ(TraversabilityAt(map, 2.1, 2.0), 0.0f);
+  EXPECT_FLOAT_EQ(TraversabilityAt(map, 2.35, 2.0), 0.0f);
+  // ...while the floor up to the riser stays walkable ground beside an obstacle.
+  EXPECT_GT(TraversabilityAt(map, 1.97, 2.0), 0.0f);
   // Farther than the stride from the edge, both levels are flat again.
   EXPECT_FLOAT_EQ(TraversabilityAt(map, 1.5, 2.0), 1.0f);
   EXPECT_FLOAT_EQ(TraversabilityAt(map, 2.6, 2.0), 1.0f);
@@ -131,6 +135,8 @@ ElevationMap RandomMap(int width, int height, unsigned seed) {
 TEST(TraversabilityTest, StrideWindowMatchesBruteForceEverywhereIncludingEdges) {
   TerrainOptions options;
   options.stride = 0.23;  // not a whole number of cells
+  // The brute force is the paper's plain rule; the obstacle rule has its own tests above.
+  options.obstacle_height = std::numeric_limits<double>::infinity();
   ElevationMap map = RandomMap(37, 23, 7);
   ComputeTraversability(map, options);
   for (int row = 0; row < map.grid.height; ++row)

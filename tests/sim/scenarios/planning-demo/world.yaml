@@ -36,8 +36,8 @@ objects:
   - {name: poster3, kind: box, position: [8.8, 1.74, 1.0], size: [0.7, 0.02, 0.9], texture: poster_a}
   # meeting room
   - {name: meeting_table, kind: table, position: [5.0, 3.9, 0], size: [3.6, 1.2, 0.75], texture: wood}
-  - {name: chair1, kind: box, position: [3.8, 2.9, 0], size: [0.45, 0.45, 0.9], texture: metal}
-  - {name: chair2, kind: box, position: [5.6, 2.9, 0], size: [0.45, 0.45, 0.9], texture: metal}
+  - {name: chair1, kind: box, position: [3.8, 3.1, 0], size: [0.45, 0.45, 0.9], texture: metal}
+  - {name: chair2, kind: box, position: [5.6, 3.1, 0], size: [0.45, 0.45, 0.9], texture: metal}
   - {name: chair3, kind: box, position: [4.4, 4.9, 0], size: [0.45, 0.45, 0.9], texture: metal}
   - {name: whiteboard, kind: box, position: [5.0, 5.93, 0.8], size: [2.0, 0.04, 1.2], texture: poster_b}
   - {name: plant, kind: cylinder, position: [9.3, 2.4, 0], size: [0.4, 0.4, 1.1], texture: wall_blue}
