@@ -99,4 +99,24 @@ core::StatusOr<std::vector<Eigen::Vector3f>> DecodeCloudBlob(std::string_view by
   return cloud;
 }
 
+core::StatusOr<std::string> DecodeStoredBlob(const std::string& what, const std::string& codec,
+                                             int64_t size, const std::string& sha256,
+                                             std::string stored) {
+  if (codec == "zlib") {
+    core::StatusOr<std::string> inflated = ZlibUncompress(stored, size);
+    if (!inflated.ok()) {
+      return core::Status(inflated.status().code(),
+                          what + " is corrupt: " + inflated.status().message());
+    }
+    stored = std::move(inflated).value();
+  } else if (codec != "raw") {
+    return core::DataLoss(what + " has unknown codec '" + codec + "'");
+  }
+  if (static_cast<int64_t>(stored.size()) != size || Sha256Hex(stored) != sha256) {
+    return core::DataLoss(what + " is corrupt: its bytes do not match the stored SHA-256 " +
+                          sha256);
+  }
+  return stored;
+}
+
 }  // namespace exomap::storage

@@ -22,6 +22,12 @@ core::StatusOr<std::string> ZlibCompress(std::string_view bytes, int level = 6);
 // is not valid zlib or inflates to another size.
 core::StatusOr<std::string> ZlibUncompress(std::string_view compressed, int64_t expected_size);
 
+// The original bytes of a stored blob row (codec "zlib" or "raw", original size, hex
+// SHA-256 of the original): kDataLoss naming `what` when they do not inflate or do not match.
+core::StatusOr<std::string> DecodeStoredBlob(const std::string& what, const std::string& codec,
+                                             int64_t size, const std::string& sha256,
+                                             std::string stored);
+
 // Returns a cloud as consecutive little-endian float32 x, y, z (12 bytes a point): the bytes
 // GetBlob returns for BlobKind::kCloud.
 std::string EncodeCloudBlob(const std::vector<Eigen::Vector3f>& cloud);

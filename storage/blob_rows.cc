@@ -101,22 +101,7 @@ StatusOr<std::string> ReadBlob(Db* db, const std::string& session_id, int64_t ve
   const std::string codec = stmt->Text(0);
   const int64_t size = stmt->Int(1);
   const std::string checksum = stmt->Text(2);
-  std::string bytes = stmt->Blob(3);
-  if (codec == "zlib") {
-    StatusOr<std::string> inflated = ZlibUncompress(bytes, size);
-    if (!inflated.ok()) {
-      return WithContext(inflated.status(), Describe(session_id, vertex_id, kind) + " is corrupt");
-    }
-    bytes = std::move(inflated).value();
-  } else if (codec != "raw") {
-    return core::DataLoss(Describe(session_id, vertex_id, kind) + " has unknown codec '" + codec +
-                          "'");
-  }
-  if (static_cast<int64_t>(bytes.size()) != size || Sha256Hex(bytes) != checksum) {
-    return core::DataLoss(Describe(session_id, vertex_id, kind) +
-                          " is corrupt: its bytes do not match the stored SHA-256 " + checksum);
-  }
-  return bytes;
+  return DecodeStoredBlob(Describe(session_id, vertex_id, kind), codec, size, checksum, stmt->Blob(3));
 }
 
 }  // namespace exomap::storage

@@ -37,21 +37,7 @@ StatusOr<std::string> ReadMapBlob(Db* db, const std::string& name) {
   const std::string codec = stmt->Text(0);
   const int64_t size = stmt->Int(1);
   const std::string checksum = stmt->Text(2);
-  std::string bytes = stmt->Blob(3);
-  if (codec == "zlib") {
-    StatusOr<std::string> inflated = ZlibUncompress(bytes, size);
-    if (!inflated.ok()) {
-      return Status(inflated.status().code(), what + " is corrupt: " + inflated.status().message());
-    }
-    bytes = std::move(inflated).value();
-  } else if (codec != "raw") {
-    return core::DataLoss(what + " has unknown codec '" + codec + "'");
-  }
-  if (static_cast<int64_t>(bytes.size()) != size || Sha256Hex(bytes) != checksum) {
-    return core::DataLoss(what + " is corrupt: its bytes do not match the stored SHA-256 " +
-                          checksum);
-  }
-  return bytes;
+  return DecodeStoredBlob(what, codec, size, checksum, stmt->Blob(3));
 }
 
 }  // namespace exomap::storage

@@ -72,21 +72,7 @@ StatusOr<std::string> ReadVersionBlob(Db* db, int64_t version, const std::string
   const std::string codec = stmt->Text(0);
   const int64_t size = stmt->Int(1);
   const std::string sha256 = stmt->Text(2);
-  std::string bytes = stmt->Blob(3);
-  if (codec == "zlib") {
-    StatusOr<std::string> inflated = ZlibUncompress(bytes, size);
-    if (!inflated.ok()) {
-      return Status(inflated.status().code(), what + " is corrupt: " + inflated.status().message());
-    }
-    bytes = std::move(inflated).value();
-  } else if (codec != "raw") {
-    return core::DataLoss(what + " has unknown codec '" + codec + "'");
-  }
-  if (static_cast<int64_t>(bytes.size()) != size || Sha256Hex(bytes) != sha256) {
-    return core::DataLoss(what + " is corrupt: its bytes do not match the stored SHA-256 " +
-                          sha256);
-  }
-  return bytes;
+  return DecodeStoredBlob(what, codec, size, sha256, stmt->Blob(3));
 }
 
 StatusOr<std::map<int64_t, std::vector<std::string>>> ReadVersionBlobNames(Db* db) {
