@@ -52,8 +52,10 @@ echo "== simulating the three walks of the planning demo (with ground truth)"
 SESSIONS=$(sed -n 's/.*"dir": *"\([^"]*\)".*/\1/p' "$WORK/demo/scenario.json")
 # The query, in the first session's map frame: "start": [x, y, yaw], "goal": [x, y, yaw].
 QUERY=$(tr -d ' \n' <"$WORK/demo/scenario.json")
-START=$(echo "$QUERY" | sed -n 's/.*"start":\[\([^],]*\),\([^],]*\),.*/\1,\2/p')
-GOAL=$(echo "$QUERY" | sed -n 's/.*"goal":\[\([^],]*\),\([^],]*\),.*/\1,\2/p')
+START=$(echo "$QUERY" | sed -n 's/.*"start":\[\([^],]*\),\([^],]*\),.*/\1 \2/p' |
+  awk '{printf "%.2f,%.2f", $1, $2}')
+GOAL=$(echo "$QUERY" | sed -n 's/.*"goal":\[\([^],]*\),\([^],]*\),.*/\1 \2/p' |
+  awk '{printf "%.2f,%.2f", $1, $2}')
 
 EVAL_ARGS=()
 for dir in $SESSIONS; do
