@@ -9,8 +9,6 @@ using core::SessionState;
 namespace merge = core::merge;
 namespace recognition = core::recognition;
 
-constexpr char kVocabularyBlob[] = "vocabulary";
-
 MergeProgressEvent Event(const std::string& id, const std::string& stage, double fraction) {
   MergeProgressEvent e;
   e.session_id = id;
@@ -41,7 +39,7 @@ core::Status MergeJob::EnsureVocabulary(const std::string& session_id) {
   core::StatusOr<recognition::Vocabulary> vocabulary =
       merge::TrainVocabularyFromSessions(*store_, {session_id}, training);
   if (!vocabulary.ok()) return vocabulary.status();
-  EXOMAP_RETURN_IF_ERROR(maps_->PutMapBlob(kVocabularyBlob, vocabulary->Serialize()));
+  EXOMAP_RETURN_IF_ERROR(maps_->PutMapBlob(core::kVocabularyBlob, vocabulary->Serialize()));
   EXOMAP_RETURN_IF_ERROR(merger_.Rebuild(*store_, head_, *vocabulary));
   has_vocabulary_ = true;
   spdlog::info("trained a vocabulary of {} words from session {}", vocabulary->num_words(),

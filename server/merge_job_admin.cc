@@ -15,8 +15,6 @@ namespace {
 namespace merge = core::merge;
 namespace recognition = core::recognition;
 
-constexpr char kVocabularyBlobName[] = "vocabulary";  // as merge_job.cc stores it
-
 // Appends the recomputed BoW blob of every keyframe of `session_id` that has ORB features.
 core::Status RecomputeSessionBows(core::SessionStore& store, const std::string& session_id,
                                   const recognition::Vocabulary& vocabulary,
@@ -58,7 +56,7 @@ core::StatusOr<std::vector<core::KeyframeBowBlob>> RecomputeAllBows(
 core::Status MergeJob::ReloadHead() {
   core::StatusOr<core::MapState> head = maps_->LoadHead();
   if (!head.ok()) return head.status();
-  core::StatusOr<std::string> blob = maps_->GetMapBlob(kVocabularyBlobName);
+  core::StatusOr<std::string> blob = maps_->GetMapBlob(core::kVocabularyBlob);
   if (blob.status().code() == core::StatusCode::kNotFound) {
     if (!head->sessions.empty()) {
       return core::FailedPrecondition("the store holds map version " +
@@ -98,7 +96,7 @@ core::StatusOr<RetrainResult> MergeJob::RetrainVocabulary() {
   // Vectors and vocabulary in one transaction: a crash before it commits leaves the old
   // pair, after it the new pair; never a mix.
   EXOMAP_RETURN_IF_ERROR(
-      maps_->ReplaceVocabulary(kVocabularyBlobName, vocabulary->Serialize(), *bows));
+      maps_->ReplaceVocabulary(core::kVocabularyBlob, vocabulary->Serialize(), *bows));
   core::Status rebuilt = merger_.Rebuild(*store_, head_, *vocabulary);
   if (!rebuilt.ok()) {
     return core::Status(rebuilt.code(), "the new vocabulary is stored but the keyframe index "

@@ -13,6 +13,9 @@
 
 namespace exomap::core {
 
+// The map-level blob holding the place-recognition vocabulary (Vocabulary::Serialize).
+inline constexpr char kVocabularyBlob[] = "vocabulary";
+
 // Names of the blobs a map version holds (MapStore version blobs).
 inline constexpr char kLifelongOctreeBlob[] = "lifelong_octree";  // OctoMap .ot, log-odds kept
 inline constexpr char kRemovedOctreeBlob[] = "removed_octree";    // this merge's O_r (.ot)

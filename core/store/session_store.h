@@ -68,7 +68,8 @@ class SessionStore {
   virtual StatusOr<SessionPage> ListSessions(int page_size, const std::string& page_token) = 0;
 
   // Deletes a session with its vertices, edges and blobs; kNotFound when absent; refuses
-  // (kFailedPrecondition, nothing deleted) a session a committed map version holds.
+  // (kFailedPrecondition, nothing deleted) a session a version on head's line holds. A
+  // rolled-back session goes with the abandoned versions that hold it (docs/operations.md).
   virtual Status DeleteSession(const std::string& id) = 0;
 
   // Records a new lifecycle state and its reason.
