@@ -90,9 +90,24 @@ bool Roadmap::IsValid(double x, double y, double yaw) const { return checker_.Is
 
 double Roadmap::GroundZ(double x, double y) const {
   const Eigen::Vector2i c = grid_.grid.CellOf(x, y);
-  if (ground_z_.empty() || !grid_.grid.Contains(c.x(), c.y())) return 0.0;
-  const float z = ground_z_[grid_.grid.Index(c.x(), c.y())];
-  return std::isnan(z) ? 0.0 : z;
+  if (ground_z_.empty()) return 0.0;
+  // A walkable cell may be unobserved (a hole, floor only walked on): take the nearest
+  // observed ground within half a metre, nearest ring first.
+  const int max_ring = static_cast<int>(std::ceil(0.5 / grid_.grid.resolution));
+  for (int ring = 0; ring <= max_ring; ++ring) {
+    double sum = 0;
+    int count = 0;
+    for (int dr = -ring; dr <= ring; ++dr) {
+      for (int dc = -ring; dc <= ring; ++dc) {
+        if (std::max(std::abs(dc), std::abs(dr)) != ring) continue;
+        if (!grid_.grid.Contains(c.x() + dc, c.y() + dr)) continue;
+        const float z = ground_z_[grid_.grid.Index(c.x() + dc, c.y() + dr)];
+        if (!std::isnan(z)) sum += z, ++count;
+      }
+    }
+    if (count > 0) return sum / count;
+  }
+  return 0.0;
 }
 
 std::vector<Waypoint> Roadmap::ToWaypoints(const std::vector<Eigen::Vector2d>& points) const {

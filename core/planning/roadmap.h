@@ -103,6 +103,8 @@ class Roadmap {  // immutable after Build/Repaired; Plan is const and thread-saf
   int64_t FinishGraph(std::vector<Milestone> milestones,
                       std::vector<std::pair<int32_t, int32_t>> edges,
                       std::unique_ptr<GridAStar> lattice = nullptr);
+  // Ground height at (x, y): the cell's elevation, else the mean of the nearest observed
+  // ring within 0.5 m, else 0.
   double GroundZ(double x, double y) const;
   std::vector<Waypoint> ToWaypoints(const std::vector<Eigen::Vector2d>& points) const;
   std::vector<Eigen::Vector2d> Shortcut(std::vector<Eigen::Vector2d> points) const;

@@ -55,6 +55,25 @@ TEST(RoadmapMapTest, TableBlocksTheBodyAndBeamAboveTheHeadDoesNot) {
   EXPECT_NEAR(path.waypoints.front().z, 0.3, 1e-6);  // z from the elevation map
 }
 
+TEST(RoadmapMapTest, WaypointsOnUnobservedWalkedFloorTakeTheGroundAround) {
+  FloorWithPlate floor(2.2);
+  // A 30 cm unobserved patch around the start, walkable because it was walked on.
+  std::vector<Eigen::Vector2d> walked = {{1.0, 1.5}, {1.01, 1.5}};
+  for (int row = 27; row < 33; ++row)
+    for (int col = 17; col < 23; ++col) {
+      floor.elevation.elevation[floor.elevation.grid.Index(col, row)] = terrain::kUnknown;
+      floor.elevation.traversability[floor.elevation.grid.Index(col, row)] = terrain::kUnknown;
+    }
+  NavigationGrid nav = BuildNavigationGrid(floor.elevation, &floor.tree, SmallOptions());
+  MarkWalkedCells(nav, floor.elevation, {walked}, 0.4);
+  auto roadmap = Roadmap::Build(std::move(nav), &floor.elevation, SmallOptions());
+  ASSERT_TRUE(roadmap.ok());
+  const PlannedPath path =
+      (*roadmap)->Plan({1.0, 1.5}, {5.0, 1.5}, Clock::now() + std::chrono::seconds(1));
+  ASSERT_EQ(path.status, PlanStatus::kOk) << path.message;
+  EXPECT_NEAR(path.waypoints.front().z, 0.3, 1e-6) << "not 0: the floor around is at 0.3 m";
+}
+
 TEST(RoadmapMapTest, NarrowDoorIsFoundEvenWithFewSamples) {
   // A door 0.6 m wide: the 0.5 m body passes facing through it, within 5 cm of its middle.
   const NavigationGrid room = testing::MakeWalledRoom({{3.0, 0.6}});
