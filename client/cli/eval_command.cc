@@ -6,6 +6,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -143,7 +144,9 @@ nlohmann::json ScoresJson(const core::ChangeScores& s) {
           {"outside_region", s.outside_region},
           {"true_positives", s.true_positives},
           {"ground_truth", s.ground_truth},
-          {"recalled", s.recalled}};
+          {"recalled", s.recalled},
+          {"coverage", s.coverage},
+          {"false_negatives", s.false_negatives}};
 }
 
 std::string Percent(double v) {
@@ -156,7 +159,8 @@ void PrintScores(const char* name, const core::ChangeScores& s, std::ostream& ou
   out << "  " << std::left << std::setw(8) << name << " precision " << Percent(s.precision)
       << "  recall " << Percent(s.recall) << "  F " << Percent(s.f_score) << "  Chamfer "
       << Metres(s.chamfer) << " m  (" << s.detected << " detected in region, " << s.outside_region
-      << " outside; " << s.ground_truth << " ground-truth points)\n";
+      << " outside; " << s.ground_truth << " ground-truth points, " << Percent(s.coverage)
+      << " of them within reach of a detection)\n";
 }
 
 // Points of a PLY file; errors name the file.
@@ -186,6 +190,24 @@ core::StatusOr<std::vector<Eigen::Vector3f>> ReadMapPoints(const std::filesystem
   return core::change::OccupiedVoxelCenters(*tree);
 }
 
+// The map points classified as unchanged, from dir/before.ply and dir/after.ply (written by
+// `exomap changes --with-maps`); nullopt when the directory has neither.
+core::StatusOr<std::optional<core::UnchangedPoints>> ReadUnchanged(
+    const std::filesystem::path& dir, const std::vector<Eigen::Vector3f>& added,
+    const std::vector<Eigen::Vector3f>& removed) {
+  const bool has_before = std::filesystem::exists(dir / "before.ply");
+  const bool has_after = std::filesystem::exists(dir / "after.ply");
+  if (!has_before && !has_after) return std::optional<core::UnchangedPoints>();
+  if (!has_before || !has_after)
+    return core::NotFound(dir.string() + " holds only one of before.ply and after.ply");
+  auto before = ReadPoints(dir / "before.ply");
+  if (!before.ok()) return before.status();
+  auto after = ReadPoints(dir / "after.ply");
+  if (!after.ok()) return after.status();
+  return std::optional<core::UnchangedPoints>(
+      core::UnchangedPoints{core::PointsNotIn(*before, removed), core::PointsNotIn(*after, added)});
+}
+
 }  // namespace
 
 int RunEvalChanges(const EvalChangesArgs& args, std::ostream& out, std::ostream& err) {
@@ -203,11 +225,15 @@ int RunEvalChanges(const EvalChangesArgs& args, std::ostream& out, std::ostream&
     }
   }
   core::ChangeEvalOptions options{.threshold = args.threshold, .region_margin = args.region_margin};
-  auto r = core::EvaluateChanges(*added, *removed, gt->points, gt->labels, options);
+  auto unchanged = ReadUnchanged(dir, *added, *removed);
+  if (!unchanged.ok()) return Fail(unchanged.status(), err);
+  auto r = core::EvaluateChanges(*added, *removed, gt->points, gt->labels, options,
+                                 unchanged->has_value() ? &**unchanged : nullptr);
   if (!r.ok()) return Fail(r.status(), err);
   if (args.json) {
     out << nlohmann::json{{"threshold", args.threshold},
                           {"region_margin", args.region_margin},
+                          {"recall_over_map_points", r->recall_over_map_points},
                           {"all", ScoresJson(r->all)},
                           {"added", ScoresJson(r->added)},
                           {"removed", ScoresJson(r->removed)}}
@@ -217,6 +243,11 @@ int RunEvalChanges(const EvalChangesArgs& args, std::ostream& out, std::ostream&
   }
   out << "change detection, threshold " << args.threshold << " m, region " << args.region_margin
       << " m around ground-truth changes:\n";
+  out << (r->recall_over_map_points
+              ? "  recall over the map's points (before.ply, after.ply): unobserved changes "
+                "are neither found nor missed\n"
+              : "  no before.ply/after.ply: recall counts every ground-truth point, observed "
+                "or not (`exomap changes --with-maps` writes them)\n");
   PrintScores("all", r->all, out);
   PrintScores("added", r->added, out);
   PrintScores("removed", r->removed, out);

@@ -23,6 +23,7 @@ struct VersionArgs {
   int64_t version = 0;
   std::string id;
   std::string path;
+  bool with_maps = false;  // changes: also write before.ply and after.ply
 };
 
 nlohmann::json VersionToJson(const MapVersion& v) {
@@ -88,6 +89,32 @@ int Rollback(ExomapClient& client, const VersionArgs& a) {
   return 0;
 }
 
+// The version `version` was merged on (0: the empty map); NotFound for an unknown version.
+core::StatusOr<int64_t> ParentVersion(ExomapClient& client, int64_t version) {
+  auto versions = client.ListVersions();
+  if (!versions.ok()) return versions.status();
+  for (const MapVersion& v : *versions) {
+    if (v.info.version == version) return v.info.parent;
+  }
+  return core::NotFound("map version " + std::to_string(version) + " is not listed");
+}
+
+// Writes the lifelong maps before and after the merge that made `version` as before.ply and
+// after.ply (voxel centres), so that `exomap eval changes` can classify the map's points.
+core::Status WriteMapsAroundMerge(ExomapClient& client, int64_t version,
+                                  const std::filesystem::path& dir) {
+  auto parent = ParentVersion(client, version);
+  if (!parent.ok()) return parent.status();
+  if (*parent == 0) {
+    EXOMAP_RETURN_IF_ERROR(core::WritePly(dir / "before.ply", {}));
+  } else {
+    auto before = client.ExportMap(MapExportFormat::kCloudPly, dir / "before.ply", *parent);
+    if (!before.ok()) return before.status();
+  }
+  auto after = client.ExportMap(MapExportFormat::kCloudPly, dir / "after.ply", version);
+  return after.ok() ? core::Status::Ok() : after.status();
+}
+
 int Changes(ExomapClient& client, const VersionArgs& a) {
   auto changes = client.GetChanges(a.version);
   if (!changes.ok()) return Fail(changes.status());
@@ -97,20 +124,25 @@ int Changes(ExomapClient& client, const VersionArgs& a) {
   if (ec) return Fail(core::InvalidArgument("cannot create " + dir.string() + ": " + ec.message()));
   if (core::Status s = core::WritePly(dir / "added.ply", changes->added); !s.ok()) return Fail(s);
   if (core::Status s = core::WritePly(dir / "removed.ply", changes->removed); !s.ok()) return Fail(s);
+  if (a.with_maps) {
+    if (core::Status s = WriteMapsAroundMerge(client, changes->version, dir); !s.ok()) return Fail(s);
+  }
   if (a.json) {
     std::cout << nlohmann::json{{"version", changes->version},
                                 {"resolution", changes->resolution},
                                 {"added_voxels", changes->added.size()},
                                 {"removed_voxels", changes->removed.size()},
                                 {"added_ply", (dir / "added.ply").string()},
-                                {"removed_ply", (dir / "removed.ply").string()}}
+                                {"removed_ply", (dir / "removed.ply").string()},
+                                {"with_maps", a.with_maps}}
                      .dump(2)
               << "\n";
   } else {
     std::cout << "map version " << changes->version << ": " << changes->added.size()
               << " voxels added, " << changes->removed.size() << " removed ("
               << changes->resolution << " m voxels); wrote " << (dir / "added.ply").string()
-              << " and " << (dir / "removed.ply").string() << "\n";
+              << " and " << (dir / "removed.ply").string()
+              << (a.with_maps ? ", with the maps before.ply and after.ply" : "") << "\n";
   }
   return 0;
 }
@@ -189,6 +221,9 @@ void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_comm
       ->check(CLI::NonNegativeNumber);
   changes->add_option("--out", args->path, "output directory")->required();
   changes->add_flag("--json", args->json, "print JSON");
+  changes->add_flag("--with-maps", args->with_maps,
+                    "also write the lifelong map before and after this merge (before.ply, "
+                    "after.ply), which `exomap eval changes` uses for the paper's recall");
   changes->callback(bind(Changes));
 
   auto* remerge = sessions.add_subcommand("remerge", "Merge a rolled-back or rejected session again");

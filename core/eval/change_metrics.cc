@@ -15,8 +15,24 @@ struct Tally {
   double detected_distance_sum = 0, gt_distance_sum = 0;
 };
 
+// Counts the unchanged points inside the region lying within τ of a ground-truth change.
+size_t CountFalseNegatives(const std::vector<Eigen::Vector3f>& unchanged,
+                           const std::vector<Eigen::Vector3f>& gt, const PointIndex& region,
+                           const ChangeEvalOptions& options) {
+  if (gt.empty()) return 0;
+  const PointIndex gt_index(gt);
+  size_t count = 0;
+  for (const auto& u : unchanged) {
+    if (region.AnyWithin(u, options.region_margin) && gt_index.AnyWithin(u, options.threshold))
+      ++count;
+  }
+  return count;
+}
+
+// Scores one kind of change; `unchanged` (may be null) are the map points not reported as it.
 Tally Score(const std::vector<Eigen::Vector3f>& detected, const std::vector<Eigen::Vector3f>& gt,
-            const PointIndex& region, const ChangeEvalOptions& options) {
+            const std::vector<Eigen::Vector3f>* unchanged, const PointIndex& region,
+            const ChangeEvalOptions& options) {
   Tally tally;
   ChangeScores& s = tally.scores;
   std::vector<Eigen::Vector3f> in_region;
@@ -45,14 +61,19 @@ Tally Score(const std::vector<Eigen::Vector3f>& detected, const std::vector<Eige
       if (dist <= options.threshold) ++s.recalled;
     }
   }
+  if (unchanged != nullptr) s.false_negatives = CountFalseNegatives(*unchanged, gt, region, options);
   return tally;
 }
 
-// Fills the ratios of a tally's counts.
-ChangeScores Finish(const Tally& tally) {
+// Fills the ratios of a tally's counts; recall over the map's points when they were given.
+ChangeScores Finish(const Tally& tally, bool recall_over_map_points) {
   ChangeScores s = tally.scores;
   s.precision = s.detected ? double(s.true_positives) / double(s.detected) : 0;
-  s.recall = s.ground_truth ? double(s.recalled) / double(s.ground_truth) : 0;
+  s.coverage = s.ground_truth ? double(s.recalled) / double(s.ground_truth) : 0;
+  const size_t classified = s.true_positives + s.false_negatives;
+  s.recall = !recall_over_map_points ? s.coverage
+             : classified            ? double(s.true_positives) / double(classified)
+                                     : 0;
   s.f_score =
       s.precision + s.recall > 0 ? 2 * s.precision * s.recall / (s.precision + s.recall) : 0;
   s.chamfer = s.detected && s.ground_truth
@@ -69,6 +90,7 @@ Tally Pool(const Tally& a, const Tally& b) {
   t.scores.true_positives = a.scores.true_positives + b.scores.true_positives;
   t.scores.ground_truth = a.scores.ground_truth + b.scores.ground_truth;
   t.scores.recalled = a.scores.recalled + b.scores.recalled;
+  t.scores.false_negatives = a.scores.false_negatives + b.scores.false_negatives;
   t.detected_distance_sum = a.detected_distance_sum + b.detected_distance_sum;
   t.gt_distance_sum = a.gt_distance_sum + b.gt_distance_sum;
   return t;
@@ -87,7 +109,8 @@ StatusOr<ChangeEvalResult> EvaluateChanges(const std::vector<Eigen::Vector3f>& d
                                            const std::vector<Eigen::Vector3f>& detected_removed,
                                            const std::vector<Eigen::Vector3f>& gt_points,
                                            const std::vector<int32_t>& gt_labels,
-                                           const ChangeEvalOptions& options) {
+                                           const ChangeEvalOptions& options,
+                                           const UnchangedPoints* unchanged) {
   EXOMAP_RETURN_IF_ERROR(options.Validate());
   if (gt_labels.size() != gt_points.size()) {
     return InvalidArgument("ground truth has " + std::to_string(gt_points.size()) + " points but " +
@@ -106,9 +129,25 @@ StatusOr<ChangeEvalResult> EvaluateChanges(const std::vector<Eigen::Vector3f>& d
     }
   }
   const PointIndex region(gt_points);
-  const Tally added = Score(detected_added, gt_added, region, options);
-  const Tally removed = Score(detected_removed, gt_removed, region, options);
-  return ChangeEvalResult{Finish(added), Finish(removed), Finish(Pool(added, removed))};
+  const Tally added =
+      Score(detected_added, gt_added, unchanged ? &unchanged->after : nullptr, region, options);
+  const Tally removed =
+      Score(detected_removed, gt_removed, unchanged ? &unchanged->before : nullptr, region, options);
+  const bool over_map = unchanged != nullptr;
+  return ChangeEvalResult{Finish(added, over_map), Finish(removed, over_map),
+                          Finish(Pool(added, removed), over_map), over_map};
+}
+
+std::vector<Eigen::Vector3f> PointsNotIn(const std::vector<Eigen::Vector3f>& map,
+                                         const std::vector<Eigen::Vector3f>& changed,
+                                         double tolerance) {
+  if (changed.empty()) return map;
+  const PointIndex index(changed);
+  std::vector<Eigen::Vector3f> kept;
+  for (const auto& p : map) {
+    if (!index.AnyWithin(p, tolerance)) kept.push_back(p);
+  }
+  return kept;
 }
 
 }  // namespace exomap::core

@@ -293,6 +293,17 @@ TEST_F(VersionsTest, SeededExportAfterRollbackIsByteIdentical) {
   auto grpc_changes = client.GetChanges(2);
   ASSERT_TRUE(grpc_changes.ok()) << grpc_changes.status().ToString();
   EXPECT_EQ(grpc_changes->added.size(), summary["added_voxels"].get<size_t>());
+
+  // --with-maps adds the lifelong maps around the merge: version 1's (its parent) and 2's.
+  const auto with_maps = dir_.path() / "with_maps";
+  ASSERT_EQ(Cli({"changes", "2", "--out", with_maps.string(), "--with-maps"}).exit_code, 0);
+  const auto before = core::ReadPly(with_maps / "before.ply");
+  const auto after = core::ReadPly(with_maps / "after.ply");
+  ASSERT_TRUE(before.ok() && after.ok());
+  auto v1_cloud = dir_.path() / "v1.ply";
+  ASSERT_EQ(Cli({"export", "cloud", v1_cloud.string(), "--version", "1"}).exit_code, 0);
+  EXPECT_EQ(before->points.size(), core::ReadPly(v1_cloud)->points.size());
+  EXPECT_GT(after->points.size(), before->points.size()) << "version 2 only added";
 }
 
 // A version stored without octree blobs (merged before change detection) says so.

@@ -114,6 +114,33 @@ TEST(EvalCommandTest, ChangesScoresDetectionsAndReverseSwapsLabels) {
   ASSERT_EQ(RunEvalChanges(args, reversed, err), 0);
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(reversed.str())["all"]["precision"].get<double>(), 0);
 
+  // With the maps around the merge, recall counts only what the maps hold: the current map
+  // saw the whole added square (half of it reported), the prior map only half the removed one
+  // (all of that reported).
+  args.reverse = false;
+  auto half = [](float x0) {
+    std::vector<Eigen::Vector3f> points;
+    for (const auto& p : Square(x0, 0.05f)) {
+      if (p.x() < x0 + 0.2f) points.push_back(p);
+    }
+    return points;
+  };
+  ASSERT_TRUE(core::WritePly(dir / "added.ply", half(2.025f)).ok());
+  ASSERT_TRUE(core::WritePly(dir / "after.ply", Square(2.025f, 0.05f)).ok());
+  ASSERT_TRUE(core::WritePly(dir / "removed.ply", half(0.025f)).ok());
+  ASSERT_TRUE(core::WritePly(dir / "before.ply", half(0.025f)).ok());
+  std::ostringstream with_maps;
+  ASSERT_EQ(RunEvalChanges(args, with_maps, err), 0) << err.str();
+  const auto m = nlohmann::json::parse(with_maps.str());
+  EXPECT_TRUE(m["recall_over_map_points"].get<bool>());
+  EXPECT_DOUBLE_EQ(m["added"]["recall"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(m["removed"]["recall"].get<double>(), 1.0);
+  EXPECT_LT(m["removed"]["coverage"].get<double>(), 0.7);
+  std::filesystem::remove(dir / "before.ply");
+  std::ostringstream one_map_err;
+  EXPECT_EQ(RunEvalChanges(args, out, one_map_err), 1);
+  EXPECT_NE(one_map_err.str().find("only one of"), std::string::npos) << one_map_err.str();
+
   args.detected = (dir / "missing").string();
   std::ostringstream missing_err;
   EXPECT_EQ(RunEvalChanges(args, out, missing_err), 1);

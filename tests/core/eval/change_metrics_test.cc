@@ -59,10 +59,45 @@ TEST(ChangeMetricsTest, AQuarterOfTheObjectSeenLowersRecallNotPrecision) {
   ASSERT_TRUE(r.ok());
   EXPECT_DOUBLE_EQ(r->added.precision, 1.0);
   // The seen quarter plus the 5 cm rim around it: (0.225 + 0.05)^2 / 0.5^2 of the points.
-  EXPECT_NEAR(r->added.recall, 0.30, 0.03);
+  EXPECT_NEAR(r->added.coverage, 0.30, 0.03);
   EXPECT_EQ(r->removed.detected, 0u);
+  EXPECT_DOUBLE_EQ(r->removed.coverage, 0.0);
+  EXPECT_NEAR(r->all.coverage, r->added.coverage / 2, 0.01);
+  // Without the map's unchanged points, recall is the coverage of the ground truth.
+  EXPECT_FALSE(r->recall_over_map_points);
+  EXPECT_DOUBLE_EQ(r->added.recall, r->added.coverage);
+}
+
+TEST(ChangeMetricsTest, UnobservedChangesAreNeitherFoundNorMissed) {
+  // The current map saw a quarter of the new object and all of it was reported added; the
+  // rest of the object was never observed, so the paper's recall is 1 while coverage is low.
+  const GroundTruth gt = MovedObject();
+  const UnchangedPoints unchanged{.before = {}, .after = Voxels(4, 0, 0.5f)};  // a static wall
+  auto r = EvaluateChanges(Voxels(2, 0, 0.25f), {}, gt.points, gt.labels, {}, &unchanged);
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(r->recall_over_map_points);
+  EXPECT_EQ(r->added.false_negatives, 0u);
+  EXPECT_DOUBLE_EQ(r->added.recall, 1.0);
+  EXPECT_NEAR(r->added.coverage, 0.30, 0.03);
+}
+
+TEST(ChangeMetricsTest, ObservedButUnreportedChangesAreMissed) {
+  // The current map holds the whole new object, only a quarter of it reported added: the
+  // other three quarters are false negatives. The prior map still holds the removed object,
+  // none of it reported removed.
+  const GroundTruth gt = MovedObject();
+  const auto reported = Voxels(2, 0, 0.25f);
+  const UnchangedPoints unchanged{.before = Voxels(0, 0, 0.5f),
+                                  .after = PointsNotIn(Voxels(2, 0, 0.5f), reported)};
+  ASSERT_EQ(unchanged.after.size(), 100u - reported.size());
+  auto r = EvaluateChanges(reported, {}, gt.points, gt.labels, {}, &unchanged);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->added.true_positives, reported.size());
+  EXPECT_EQ(r->added.false_negatives, unchanged.after.size());
+  EXPECT_DOUBLE_EQ(r->added.recall, 0.25);
+  EXPECT_EQ(r->removed.false_negatives, 100u);
   EXPECT_DOUBLE_EQ(r->removed.recall, 0.0);
-  EXPECT_NEAR(r->all.recall, r->added.recall / 2, 0.01);
+  EXPECT_DOUBLE_EQ(r->all.recall, 25.0 / 200.0);
 }
 
 TEST(ChangeMetricsTest, WrongKindAndNearbyFalseAlarmsCountAgainstPrecision) {
