@@ -1,10 +1,11 @@
 // Paper Tables II and III on the simulator: generates the `human` and `exo` scenarios,
 // merges their sessions with MapMerger into a temporary SqliteStore (as merge_bench does),
 // builds each session's octree from its MERGED poses (ground-truth poses where a session
-// was not merged, labelled), and evaluates
+// was not merged, labelled; the walker's body carved free as the daemon does), and evaluates
 //   Table II:  DetectChanges for every same-area pair across days, both directions, against
-//              the changed object surfaces between the two worlds (precision, recall, F,
-//              Chamfer; 5 cm threshold; region = 0.3 m around true changes);
+//              the changed object surfaces between the two worlds (precision, recall over
+//              the octrees' points as the paper defines it, F, Chamfer; 5 cm threshold;
+//              region = 0.3 m around true changes);
 //   Table III: the lifelong octree's occupied voxel centres against the world's surfaces
 //              (point-to-point mean, median, max, 90th percentile).
 // Usage: change_tables_bench [--scenario human|exo|all] [--seed N] [--keep DIR]
@@ -22,9 +23,11 @@
 #include <vector>
 
 #include "client/bundle/bundle.h"
+#include "core/change/body_carving.h"
 #include "core/change/change_detection.h"
 #include "core/eval/change_metrics.h"
 #include "core/eval/map_metrics.h"
+#include "core/eval/point_index.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
 #include "tests/sim/changes.h"
@@ -137,6 +140,10 @@ core::Status BuildOctrees(ScenarioData* data, bool ground_truth_poses) {
     }
     auto tree = core::change::BuildSessionOctree(scans, {});
     if (!tree.ok()) return tree.status();
+    std::vector<Eigen::Vector3d> walked;  // as the daemon does (server/map_layers.cc)
+    for (size_t i = 0; i < header.vertices.size(); ++i)
+      walked.push_back(VertexPose(*data, s, i).translation);
+    core::change::CarveWalkedVolume(**tree, walked, {});
     s.octree = std::move(*tree);
   }
   data->octree_seconds = Since(t0);
@@ -204,26 +211,56 @@ Eigen::AlignedBox3f Bounds(const std::vector<const SessionData*>& sessions, doub
   return box;
 }
 
-// The ground-truth change points whose voxel both octrees observed (known, free or not).
-sim::ChangeCloud ObservedByBoth(const ScenarioData& data, const sim::ChangeCloud& gt,
-                                const octomap::OcTree& a, const octomap::OcTree& b) {
+// How many ground-truth change points of `label` fall in voxels `tree` observed (free or
+// occupied): the removed surfaces the current session looked at, the added ones the prior did.
+size_t ObservedIn(const ScenarioData& data, const sim::ChangeCloud& gt, int32_t label,
+                  const octomap::OcTree& tree) {
   const Eigen::Isometry3f map_T_world = data.world_T_map.inverse().cast<float>();
-  sim::ChangeCloud seen;
+  size_t count = 0;
   for (size_t i = 0; i < gt.points.size(); ++i) {
     const Eigen::Vector3f m = map_T_world * gt.points[i];
-    if (a.search(m.x(), m.y(), m.z()) && b.search(m.x(), m.y(), m.z())) {
-      seen.points.push_back(gt.points[i]);
-      seen.labels.push_back(gt.labels[i]);
+    if (gt.labels[i] == label && tree.search(m.x(), m.y(), m.z())) ++count;
+  }
+  return count;
+}
+
+// Why the misses were missed: the state, in the other session's octree `other`, of the
+// unchanged points within 5 cm of a true change of `label` (unknown / occupied / free / in
+// between, by the change options' evidence thresholds).
+std::string MissedBecause(const ScenarioData& data, const std::vector<Eigen::Vector3f>& unchanged,
+                          const sim::ChangeCloud& gt, int32_t label, const octomap::OcTree& other) {
+  std::vector<Eigen::Vector3f> truth;
+  for (size_t i = 0; i < gt.points.size(); ++i) {
+    if (gt.labels[i] == label) truth.push_back(gt.points[i]);
+  }
+  if (truth.empty()) return "";
+  const core::PointIndex index(truth);
+  const Eigen::Isometry3f map_T_world = data.world_T_map.inverse().cast<float>();
+  size_t unknown = 0, occupied = 0, free = 0, between = 0;
+  for (const auto& u : unchanged) {
+    if (!index.AnyWithin(u, 0.05)) continue;
+    const Eigen::Vector3f m = map_T_world * u;
+    const octomap::OcTreeNode* n = other.search(m.x(), m.y(), m.z());
+    if (!n) {
+      ++unknown;
+    } else if (n->getOccupancy() > g_change_options.min_occupied_probability) {
+      ++occupied;
+    } else if (n->getOccupancy() < g_change_options.max_free_probability) {
+      ++free;
+    } else {
+      ++between;
     }
   }
-  return seen;
+  char text[160];
+  std::snprintf(text, sizeof text, "misses: %zu unobserved, %zu occupied, %zu free, %zu unsure",
+                unknown, occupied, free, between);
+  return text;
 }
 
 void TableII(const ScenarioData& data, const char* poses) {
   std::printf(
       "\nTable II (%s, octrees from %s poses): precision recall F-score Chamfer[m] "
-      "| precision recall over ground truth both octrees observed | detected in/out of "
-      "region | time[s]\n",
+      "| coverage of all ground truth | detected in/out of region | time[s]\n",
       data.name.c_str(), poses);
   for (const auto& p : data.sessions) {
     for (const auto& c : data.sessions) {
@@ -232,18 +269,31 @@ void TableII(const ScenarioData& data, const char* poses) {
       if (!r.ok()) continue;
       const auto gt = sim::ChangedSurfaces(p.world, c.world, 0.01, Bounds({&p, &c}));
       const auto added = ToWorld(data, *r->added), removed = ToWorld(data, *r->removed);
-      auto e = core::EvaluateChanges(added, removed, gt.points, gt.labels);
-      const auto seen = ObservedByBoth(data, gt, *p.octree, *c.octree);
-      auto o = core::EvaluateChanges(added, removed, seen.points, seen.labels);
-      if (!e.ok() || !o.ok()) continue;
+      const core::UnchangedPoints unchanged{
+          core::PointsNotIn(ToWorld(data, *p.octree), removed),
+          core::PointsNotIn(ToWorld(data, *c.octree), added)};
+      auto e = core::EvaluateChanges(added, removed, gt.points, gt.labels, {}, &unchanged);
+      if (!e.ok()) continue;
       const auto& a = e->all;
       std::printf(
-          "  %-8s -> %-8s %5.1f %% %5.1f %% %5.1f %% %.3f | %5.1f %% %5.1f %% (%zu of %zu)"
-          " | %zu / %zu | %.2f%s%s\n",
+          "  %-8s -> %-8s %5.1f %% %5.1f %% %5.1f %% %.3f | %5.1f %% | %zu / %zu | %.2f%s%s\n",
           p.spec.name.c_str(), c.spec.name.c_str(), 100 * a.precision, 100 * a.recall,
-          100 * a.f_score, a.chamfer, 100 * o->all.precision, 100 * o->all.recall,
-          seen.points.size(), gt.points.size(), a.detected, a.outside_region, r->seconds,
+          100 * a.f_score, a.chamfer, 100 * a.coverage, a.detected, a.outside_region, r->seconds,
           p.merged ? "" : " [prior: gt poses]", c.merged ? "" : " [current: gt poses]");
+      for (const auto* kind : {&e->added, &e->removed}) {
+        const bool is_added = kind == &e->added;
+        const size_t observed = is_added ? ObservedIn(data, gt, sim::kChangeAdded, *p.octree)
+                                         : ObservedIn(data, gt, sim::kChangeRemoved, *c.octree);
+        const std::string missed =
+            is_added ? MissedBecause(data, unchanged.after, gt, sim::kChangeAdded, *p.octree)
+                     : MissedBecause(data, unchanged.before, gt, sim::kChangeRemoved, *c.octree);
+        std::printf(
+            "      %-7s P %5.1f %%  R %5.1f %%  (TP %zu, FP %zu, FN %zu; %zu of %zu true points "
+            "in voxels the %s session observed; %s there)\n",
+            is_added ? "added" : "removed", 100 * kind->precision, 100 * kind->recall,
+            kind->true_positives, kind->detected - kind->true_positives, kind->false_negatives,
+            observed, kind->ground_truth, is_added ? "prior" : "current", missed.c_str());
+      }
     }
   }
 }

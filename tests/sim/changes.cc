@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/eval/point_index.h"
 #include "tests/sim/mesh.h"
 
 namespace exomap::sim {
@@ -23,11 +24,22 @@ const Object* FindObject(const World& w, const std::string& name) {
   return nullptr;
 }
 
-void AddSamples(const World& w, const Object& o, int32_t label, double spacing,
-                const Eigen::AlignedBox3f& bounds, ChangeCloud* out) {
+// Adds the samples of object `o` of world `w` that no surface of world `other` covers (within
+// one spacing): where a moved object overlaps its old place, or an added one stands against
+// a wall, nothing changed that a sensor could see.
+void AddSamples(const World& w, const Object& o, const World& other, int32_t label,
+                double spacing, const Eigen::AlignedBox3f& bounds, ChangeCloud* out) {
   Mesh m;
   AppendObjectMesh(w, o, 0, &m);
-  for (const auto& p : SampleSurfaces(m, spacing, bounds)) {
+  const auto samples = SampleSurfaces(m, spacing, bounds);
+  if (samples.empty()) return;
+  Eigen::AlignedBox3f near;
+  for (const auto& p : samples) near.extend(p);
+  const Eigen::Vector3f pad = Eigen::Vector3f::Constant(static_cast<float>(2 * spacing));
+  near = Eigen::AlignedBox3f(near.min() - pad, near.max() + pad);
+  const core::PointIndex covered(SampleSurfaces(BuildMesh(other), spacing, near));
+  for (const auto& p : samples) {
+    if (covered.AnyWithin(p, spacing)) continue;
     out->points.push_back(p);
     out->labels.push_back(label);
   }
@@ -102,13 +114,13 @@ ChangeCloud ChangedSurfaces(const World& before, const World& after, double spac
   for (const auto& o : after.objects) {
     const Object* old = FindObject(before, o.name);
     if (old == nullptr || !SameObject(*old, o)) {
-      AddSamples(after, o, kChangeAdded, spacing, bounds, &out);
+      AddSamples(after, o, before, kChangeAdded, spacing, bounds, &out);
     }
   }
   for (const auto& o : before.objects) {
     const Object* now = FindObject(after, o.name);
     if (now == nullptr || !SameObject(*now, o)) {
-      AddSamples(before, o, kChangeRemoved, spacing, bounds, &out);
+      AddSamples(before, o, after, kChangeRemoved, spacing, bounds, &out);
     }
   }
   return out;

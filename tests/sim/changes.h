@@ -42,6 +42,8 @@ inline constexpr int32_t kChangeRemoved = 2;
 // Points (spacing metres, inside bounds) of object surfaces present in `after` but not in
 // `before` (label kChangeAdded) and present before but not after (kChangeRemoved). An
 // object whose pose, size or kind changed counts as removed from its old place and added.
+// Samples within one spacing of a surface of the other world are left out: a moved object's
+// overlap with its old place, or a face against a wall, did not change.
 struct ChangeCloud {
   std::vector<Eigen::Vector3f> points;
   std::vector<int32_t> labels;

@@ -111,5 +111,34 @@ TEST(Changes, ChangedSurfacesLabelAMovedBox) {
   EXPECT_TRUE(ChangedSurfaces(before, before, 0.02, all).points.empty());
 }
 
+TEST(Changes, AMoveOntoItsOwnFootprintLeavesTheSharedSurfacesOut) {
+  // Shifted by a quarter of its width, the crate keeps three quarters of its top where it
+  // was: those points changed neither way, only the uncovered strips and the side walls did.
+  const World before = testing::TestWorld();
+  const Object* crate = nullptr;
+  for (const auto& o : before.objects) {
+    if (o.name == "crate") crate = &o;
+  }
+  ASSERT_NE(crate, nullptr);
+  Change move;
+  move.op = "move";
+  move.name = "crate";
+  move.position = crate->position + Eigen::Vector3d(crate->size.x() / 4, 0, 0);
+  const World after = *ApplyChanges(before, {move});
+  const Eigen::AlignedBox3f all(Eigen::Vector3f(-10, -10, -10), Eigen::Vector3f(10, 10, 10));
+  const ChangeCloud c = ChangedSurfaces(before, after, 0.02, all);
+  const float top = static_cast<float>(crate->position.z() + crate->size.z());
+  const double lo = crate->position.x() - crate->size.x() / 4,
+               hi = crate->position.x() + crate->size.x() / 4;
+  int top_points = 0, shared_top = 0;
+  for (const auto& p : c.points) {
+    if (std::abs(p.z() - top) > 1e-3) continue;
+    ++top_points;
+    if (p.x() > lo + 0.03 && p.x() < hi - 0.03) ++shared_top;
+  }
+  EXPECT_GT(top_points, 100);
+  EXPECT_EQ(shared_top, 0) << "the top both crates share is not a change";
+}
+
 }  // namespace
 }  // namespace exomap::sim
