@@ -36,6 +36,36 @@ octomap::KeySet OccupiedThenFree(const OcTree& occupied_in, const OcTree& observ
   return keys;
 }
 
+// Whether `tree` holds an occupied voxel within `radius` voxels (Chebyshev) of `key`.
+bool OccupiedNear(const OcTree& tree, const octomap::OcTreeKey& key, int radius,
+                  const Evidence& evidence) {
+  for (int dx = -radius; dx <= radius; ++dx) {
+    for (int dy = -radius; dy <= radius; ++dy) {
+      for (int dz = -radius; dz <= radius; ++dz) {
+        const octomap::OcTreeKey k(static_cast<octomap::key_type>(key[0] + dx),
+                                   static_cast<octomap::key_type>(key[1] + dy),
+                                   static_cast<octomap::key_type>(key[2] + dz));
+        const octomap::OcTreeNode* node = tree.search(k);
+        if (node && node->getLogOdds() > evidence.occupied_above) return true;
+      }
+    }
+  }
+  return false;
+}
+
+// The voxels of `changed` with no occupied voxel of `other` within `radius` voxels: a
+// surface that only shifted that far (depth noise, a grazing ray, sub-voxel misalignment)
+// did not change. A radius of 0 keeps every voxel.
+octomap::KeySet AwayFromSurfacesOf(const octomap::KeySet& changed, const OcTree& other,
+                                   int radius, const Evidence& evidence) {
+  if (radius <= 0) return changed;
+  octomap::KeySet kept;
+  for (const auto& key : changed) {
+    if (!OccupiedNear(other, key, radius, evidence)) kept.insert(key);
+  }
+  return kept;
+}
+
 // The occupied voxels of `prior` stacked on the `removed` ones (contiguous upwards) that
 // `current` never observed.
 octomap::KeySet RestingOn(const octomap::KeySet& removed, const OcTree& prior,
@@ -56,6 +86,8 @@ octomap::KeySet RestingOn(const octomap::KeySet& removed, const OcTree& prior,
 
 Status CheckInputs(const OcTree* prior, const OcTree& current, const ChangeOptions& options) {
   if (options.min_blob_voxels < 1) return InvalidArgument("min_blob_voxels must be at least 1");
+  if (options.surface_tolerance_voxels < 0 || options.surface_tolerance_voxels > 3)
+    return InvalidArgument("surface_tolerance_voxels must be 0 to 3");
   if (!(options.max_free_probability > 0 &&
         options.max_free_probability <= options.min_occupied_probability &&
         options.min_occupied_probability < 1)) {
@@ -85,8 +117,12 @@ StatusOr<ChangeResult> DetectChanges(const OcTree* prior, const OcTree& current,
                             octomap::logodds(options.max_free_probability)};
     const octomap::KeySet observed_free =
         OccupiedThenFree(*prior, current, evidence, &counts.compared_occupied);
-    removed = KeepLargeBlobs(observed_free, options.min_blob_voxels, &counts.removed_filtered);
-    added = KeepLargeBlobs(OccupiedThenFree(current, *prior, evidence, &counts.compared_occupied),
+    const int tolerance = options.surface_tolerance_voxels;
+    removed = KeepLargeBlobs(AwayFromSurfacesOf(observed_free, current, tolerance, evidence),
+                             options.min_blob_voxels, &counts.removed_filtered);
+    const octomap::KeySet occupied_then_free =
+        OccupiedThenFree(current, *prior, evidence, &counts.compared_occupied);
+    added = KeepLargeBlobs(AwayFromSurfacesOf(occupied_then_free, *prior, tolerance, evidence),
                            options.min_blob_voxels, &counts.added_filtered);
     // Õp = Op − Or. The removed voxels are given O_c's (free) value instead of being
     // deleted: the overlay below would write exactly that value into the deleted voxels, and

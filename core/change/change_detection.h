@@ -9,9 +9,11 @@
 //   change-free prior  Õ_p = O_p − O_r                       (eq. 2, node deletion)
 //   lifelong           O_l = Õ_p + O_c, occupied overwriting free   (eq. 3)
 // Only voxels known to both octrees are compared, so a session covering another part of the
-// building removes nothing elsewhere. Change blobs (26-connected components of finest
-// voxels) smaller than ChangeOptions::min_blob_voxels are dropped from the reported O_r and
-// O_a as noise or misalignment; the lifelong update uses every voxel O_c observed free
+// building removes nothing elsewhere. Two filters clean the reported O_r and O_a of noise
+// and misalignment: a changed voxel next to an occupied voxel of the other octree is a
+// surface that shifted, not a change (ChangeOptions::surface_tolerance_voxels), and change
+// blobs (26-connected components of finest voxels) smaller than
+// ChangeOptions::min_blob_voxels are dropped. The lifelong update uses every voxel O_c observed free
 // (eq. 2 with the unfiltered O_r), so a removed object leaves no remnants in O_l.
 //
 // Following the optimisation (see docs/architecture.md, "Change detection"): a merge may move
@@ -71,6 +73,11 @@ struct ChangeOptions {
   // Removed or added blobs (26-connected finest voxels) with fewer voxels are dropped.
   // 1 keeps everything.
   int min_blob_voxels = 8;
+  // A surface that only shifted is no change: a voxel is reported removed (added) only when
+  // the other octree holds no occupied voxel within this many voxels of it. Depth noise and
+  // rays grazing a floor or wall otherwise report a layer of changes along every surface.
+  // 0 reports every voxel.
+  int surface_tolerance_voxels = 1;
   // Evidence thresholds (occupancy probability): a voxel is compared as occupied above
   // min_occupied_probability and as free below max_free_probability; in between (one
   // grazing ray, a voxel hit and missed about equally often) it is no evidence either way.

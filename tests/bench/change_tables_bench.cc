@@ -10,6 +10,7 @@
 //              (point-to-point mean, median, max, 90th percentile).
 // Usage: change_tables_bench [--scenario human|exo|all] [--seed N] [--keep DIR]
 //                            [--gt-poses-only] [--min-blob N] [--min-occupied P] [--max-free P]
+//                            [--surface-tolerance N]
 // --keep DIR keeps (and on later runs reuses) the simulated bundles in DIR/<scenario>.
 #include <Eigen/Geometry>
 #include <chrono>
@@ -422,6 +423,8 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--keep")) keep = argv[i + 1];
     auto& o = exomap::g_change_options;
     if (!std::strcmp(argv[i], "--min-blob")) o.min_blob_voxels = std::stoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--surface-tolerance"))
+      o.surface_tolerance_voxels = std::stoi(argv[i + 1]);
     if (!std::strcmp(argv[i], "--min-occupied"))
       o.min_occupied_probability = std::stod(argv[i + 1]);
     if (!std::strcmp(argv[i], "--max-free")) o.max_free_probability = std::stod(argv[i + 1]);

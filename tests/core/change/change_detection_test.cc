@@ -76,18 +76,45 @@ TEST_F(MovedCrateTest, AddedVoxelsLieWhereTheCrateIs) {
   EXPECT_EQ(added.size(), result_->counts.added);
 }
 
+// Whether `tree` has an occupied voxel among the 26 neighbours of the voxel at p (or itself).
+bool OccupiedNextTo(const octomap::OcTree& tree, const Eigen::Vector3f& p) {
+  const float r = static_cast<float>(tree.getResolution());
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz)
+        if (Occupied(tree, p + r * Eigen::Vector3f(dx, dy, dz))) return true;
+  return false;
+}
+
 TEST_F(MovedCrateTest, MostOfTheOldCrateSurfaceIsRemoved) {
-  // The crate's voxels the prior saw, that the current session saw free.
-  size_t comparable = 0;
+  // The crate's voxels the prior saw, that the current session saw free, and not next to a
+  // surface the current session still sees (the floor under the crate's foot, by default
+  // not reported: ChangeOptions::surface_tolerance_voxels).
+  size_t comparable = 0, next_to_a_surface = 0;
   for (const auto& p : OccupiedVoxelCenters(*prior_)) {
-    if (DistanceToBox(before_, p) < 0.03 && Known(*current_, p) && !Occupied(*current_, p))
-      ++comparable;
+    if (DistanceToBox(before_, p) < 0.03 && Known(*current_, p) && !Occupied(*current_, p)) {
+      ++(OccupiedNextTo(*current_, p) ? next_to_a_surface : comparable);
+    }
   }
   ASSERT_GT(comparable, 0u);
+  EXPECT_LT(next_to_a_surface, comparable / 2) << "only the crate's foot touches the floor";
   // The blob filter drops the fringe where the new session's rays only grazed the old faces.
   EXPECT_GT(result_->counts.removed, comparable * 8 / 10)
       << "filtered " << result_->counts.removed_filtered << " compared "
       << result_->counts.compared_occupied;
+  EXPECT_LE(result_->counts.removed, comparable + next_to_a_surface / 4)
+      << "the crate's foot next to the floor is not reported";
+}
+
+TEST_F(MovedCrateTest, SurfaceToleranceZeroAlsoReportsTheFootOfTheCrate) {
+  ChangeOptions every_voxel;
+  every_voxel.surface_tolerance_voxels = 0;
+  auto all = DetectChanges(prior_, *current_, every_voxel);
+  ASSERT_TRUE(all.ok());
+  EXPECT_GT(all->counts.removed, result_->counts.removed);
+  EXPECT_GT(all->counts.added, result_->counts.added);
+  // The lifelong map does not depend on what is reported.
+  EXPECT_EQ(all->counts.lifelong_occupied, result_->counts.lifelong_occupied);
 }
 
 TEST_F(MovedCrateTest, LifelongFollowsEquationsTwoAndThree) {
@@ -218,6 +245,9 @@ TEST(ChangeDetectionTest, RejectsDifferentResolutionsAndBadOptions) {
   coarse.updateNode(0.0, 0.0, 0.0, true);
   EXPECT_FALSE(DetectChanges(&coarse, fine, ChangeOptions{}).ok());
   EXPECT_FALSE(DetectChanges(nullptr, fine, ChangeOptions{.min_blob_voxels = 0}).ok());
+  ChangeOptions negative_tolerance;
+  negative_tolerance.surface_tolerance_voxels = -1;
+  EXPECT_FALSE(DetectChanges(nullptr, fine, negative_tolerance).ok());
   EXPECT_FALSE(BuildSessionOctree({}, OctreeOptions{.resolution = 0}).ok());
 }
 
