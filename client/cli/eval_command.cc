@@ -263,6 +263,7 @@ int RunEvalMap(const EvalMapArgs& args, std::ostream& out, std::ostream& err) {
   if (!q.ok()) return Fail(q.status(), err);
   if (args.json) {
     out << nlohmann::json{{"points", q->points},
+                          {"outside_ground_truth", q->outside_ground_truth},
                           {"mean", q->mean},
                           {"median", q->median},
                           {"max", q->max},
@@ -273,6 +274,10 @@ int RunEvalMap(const EvalMapArgs& args, std::ostream& out, std::ostream& err) {
     out << "point-to-point distance over " << q->points << " map points [m]: mean "
         << Metres(q->mean) << "  median " << Metres(q->median) << "  max " << Metres(q->max)
         << "  90% " << Metres(q->p90) << "\n";
+    if (q->outside_ground_truth > 0) {
+      out << "(" << q->outside_ground_truth
+          << " map points beyond the ground truth's extent were left out)\n";
+    }
   }
   return 0;
 }

@@ -1,9 +1,11 @@
 #include "core/eval/map_metrics.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <string>
 
 #include "core/eval/point_index.h"
 
@@ -19,14 +21,28 @@ double Quantile(std::vector<double>& values, double q) {
 }
 
 StatusOr<MapQuality> EvaluateMap(const std::vector<Eigen::Vector3f>& map_points,
-                                 const std::vector<Eigen::Vector3f>& ground_truth) {
+                                 const std::vector<Eigen::Vector3f>& ground_truth,
+                                 const MapEvalOptions& options) {
   if (map_points.empty()) return InvalidArgument("the map has no points");
   if (ground_truth.empty()) return InvalidArgument("the ground truth has no points");
+  Eigen::AlignedBox3f extent;
+  for (const auto& g : ground_truth) extent.extend(g);
+  const Eigen::Vector3f margin = Eigen::Vector3f::Constant(static_cast<float>(options.crop_margin));
+  extent = Eigen::AlignedBox3f(extent.min() - margin, extent.max() + margin);
   const PointIndex index(ground_truth);
   std::vector<double> distances;
   distances.reserve(map_points.size());
-  for (const auto& p : map_points) distances.push_back(index.NearestDistance(p));
   MapQuality quality;
+  for (const auto& p : map_points) {
+    if (options.crop_margin >= 0 && !extent.contains(p)) {
+      ++quality.outside_ground_truth;
+      continue;
+    }
+    distances.push_back(index.NearestDistance(p));
+  }
+  if (distances.empty())
+    return InvalidArgument("none of the map's " + std::to_string(map_points.size()) +
+                           " points lies within the ground truth's extent: are they in one frame?");
   quality.points = distances.size();
   quality.mean = std::accumulate(distances.begin(), distances.end(), 0.0) /
                  static_cast<double>(distances.size());
