@@ -15,13 +15,18 @@ class PointIndex {
 
   // Distance from q to the nearest indexed point; +infinity when the index is empty.
   double NearestDistance(const Eigen::Vector3f& q) const;
+  // The nearest indexed point to q; null when the index is empty.
+  const Eigen::Vector3f* NearestPoint(const Eigen::Vector3f& q) const;
   // True when some indexed point lies within `radius` of q.
   bool AnyWithin(const Eigen::Vector3f& q, double radius) const;
   size_t size() const { return points_.size(); }
 
  private:
   void Build(int begin, int end, int depth);
-  void Nearest(int begin, int end, int depth, const Eigen::Vector3f& q, float* best_sq) const;
+  // Lowers *best_sq to the nearest squared distance in [begin, end) and, when `best` is not
+  // null, sets *best to that point's index.
+  void Nearest(int begin, int end, int depth, const Eigen::Vector3f& q, float* best_sq,
+               int* best = nullptr) const;
 
   std::vector<Eigen::Vector3f> points_;  // reordered into kd-tree order (median at the middle)
 };

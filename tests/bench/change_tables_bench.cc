@@ -8,6 +8,10 @@
 //              region = 0.3 m around true changes);
 //   Table III: the lifelong octree's occupied voxel centres against the world's surfaces
 //              (point-to-point mean, median, max, 90th percentile).
+// Before scoring, each row's octrees are moved into the world by the rigid transform that
+// best aligns its sessions' vertex positions with the ground truth (AlignedToTruth), refined
+// by ICP of its octrees onto the world's surfaces (RefineByIcp), as the paper aligned its
+// outputs to the ground-truth scans.
 // Usage: change_tables_bench [--scenario human|exo|all] [--seed N] [--keep DIR]
 //                            [--gt-poses-only] [--min-blob N] [--min-occupied P] [--max-free P]
 //                            [--surface-tolerance N]
@@ -29,6 +33,7 @@
 #include "core/eval/change_metrics.h"
 #include "core/eval/map_metrics.h"
 #include "core/eval/point_index.h"
+#include "core/eval/trajectory_metrics.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
 #include "tests/sim/changes.h"
@@ -114,6 +119,13 @@ core::Status Merge(ScenarioData* data, core::SessionStore& store) {
     EXOMAP_RETURN_IF_ERROR(merger.Commit(*r));
     data->state = r->state;
     s.merged = r->session_state == core::SessionState::kMerged;
+    for (auto& earlier : data->sessions) {  // formerly disconnected sessions this one linked
+      for (const auto& id : r->linked_sessions) {
+        if (earlier.session.header.id != id) continue;
+        earlier.merged = true;
+        std::fprintf(stderr, "    and linked %s to the map\n", earlier.spec.name.c_str());
+      }
+    }
   }
   data->merge_seconds = Since(t0);
   return core::Status::Ok();
@@ -123,6 +135,24 @@ core::Status Merge(ScenarioData* data, core::SessionStore& store) {
 core::Pose VertexPose(const ScenarioData& data, const SessionData& s, size_t i) {
   if (s.merged) return data.state.poses.at({s.session.header.id, s.session.header.vertices[i].id});
   return core::Pose::FromIsometry(data.world_T_map.inverse() * s.truth[i].pose.ToIsometry());
+}
+
+// Prints each merged session's placement error: the mean and largest distance between its
+// merged vertex positions and the ground truth in the map frame (the first session's).
+void PrintPlacement(const ScenarioData& data) {
+  for (const auto& s : data.sessions) {
+    if (!s.merged) continue;
+    double sum = 0, worst = 0;
+    for (size_t i = 0; i < s.truth.size(); ++i) {
+      const Eigen::Vector3d truth =
+          (data.world_T_map.inverse() * s.truth[i].pose.ToIsometry()).translation();
+      const double e = (VertexPose(data, s, i).translation - truth).norm();
+      sum += e;
+      worst = std::max(worst, e);
+    }
+    std::fprintf(stderr, "  %s placed %.3f m off on average (at most %.3f m)\n",
+                 s.spec.name.c_str(), sum / double(s.truth.size()), worst);
+  }
 }
 
 core::Status BuildOctrees(ScenarioData* data, bool ground_truth_poses) {
@@ -197,8 +227,58 @@ core::StatusOr<ScenarioData> Prepare(const std::string& name, uint64_t seed,
   return data;
 }
 
-std::vector<Eigen::Vector3f> ToWorld(const ScenarioData& data, const octomap::OcTree& tree) {
-  const Eigen::Isometry3f T = data.world_T_map.cast<float>();
+// The rigid transform that best takes the sessions' vertex positions (merged, or ground
+// truth where not merged) onto their true positions: the paper aligned its outputs to the
+// ground-truth scans before scoring them. Falls back to the first session's start.
+Eigen::Isometry3d AlignedToTruth(const ScenarioData& data,
+                                 const std::vector<const SessionData*>& sessions) {
+  std::vector<Eigen::Vector3d> estimate, truth;
+  for (const auto* s : sessions) {
+    for (size_t i = 0; i < s->truth.size(); ++i) {
+      estimate.push_back(VertexPose(data, *s, i).translation);
+      truth.push_back(s->truth[i].pose.translation);
+    }
+  }
+  auto alignment = core::AlignPoints(estimate, truth, /*with_scale=*/false);
+  if (!alignment.ok() || alignment->degenerate) return data.world_T_map;
+  return alignment->T_gt_est;
+}
+
+// Refines world_T_map by point-to-point ICP of the occupied voxel centres of `trees` (map
+// frame) onto `world`'s surfaces (2 cm samples in `bounds`), rejecting pairs over 0.2 m
+// apart (the changed objects, the unscanned): the alignment to the ground-truth scans the
+// paper did before scoring.
+Eigen::Isometry3d RefineByIcp(Eigen::Isometry3d world_T_map,
+                              const std::vector<const octomap::OcTree*>& trees,
+                              const sim::World& world, const Eigen::AlignedBox3f& bounds) {
+  std::vector<Eigen::Vector3f> map_points;
+  for (const auto* tree : trees) {
+    const auto centres = core::change::OccupiedVoxelCenters(*tree);
+    const size_t step = std::max<size_t>(1, centres.size() / 20000);
+    for (size_t i = 0; i < centres.size(); i += step) map_points.push_back(centres[i]);
+  }
+  const core::PointIndex surfaces(sim::SampleSurfaces(sim::BuildMesh(world), 0.02, bounds));
+  for (int iteration = 0; iteration < 30; ++iteration) {
+    std::vector<Eigen::Vector3d> from, to;
+    for (const auto& p : map_points) {
+      const Eigen::Vector3f w = world_T_map.cast<float>() * p;
+      const Eigen::Vector3f* nearest = surfaces.NearestPoint(w);
+      if (nearest == nullptr || (*nearest - w).norm() > 0.2f) continue;
+      from.push_back(w.cast<double>());
+      to.push_back(nearest->cast<double>());
+    }
+    auto step = core::AlignPoints(from, to, /*with_scale=*/false);
+    if (!step.ok() || step->degenerate) break;
+    world_T_map = step->T_gt_est * world_T_map;
+    const double angle = Eigen::AngleAxisd(step->T_gt_est.linear()).angle();
+    if (step->T_gt_est.translation().norm() < 1e-4 && angle < 1e-5) break;
+  }
+  return world_T_map;
+}
+
+std::vector<Eigen::Vector3f> ToWorld(const Eigen::Isometry3d& world_T_map,
+                                     const octomap::OcTree& tree) {
+  const Eigen::Isometry3f T = world_T_map.cast<float>();
   auto points = core::change::OccupiedVoxelCenters(tree);
   for (auto& p : points) p = T * p;
   return points;
@@ -214,9 +294,9 @@ Eigen::AlignedBox3f Bounds(const std::vector<const SessionData*>& sessions, doub
 
 // How many ground-truth change points of `label` fall in voxels `tree` observed (free or
 // occupied): the removed surfaces the current session looked at, the added ones the prior did.
-size_t ObservedIn(const ScenarioData& data, const sim::ChangeCloud& gt, int32_t label,
-                  const octomap::OcTree& tree) {
-  const Eigen::Isometry3f map_T_world = data.world_T_map.inverse().cast<float>();
+size_t ObservedIn(const Eigen::Isometry3d& world_T_map, const sim::ChangeCloud& gt,
+                  int32_t label, const octomap::OcTree& tree) {
+  const Eigen::Isometry3f map_T_world = world_T_map.inverse().cast<float>();
   size_t count = 0;
   for (size_t i = 0; i < gt.points.size(); ++i) {
     const Eigen::Vector3f m = map_T_world * gt.points[i];
@@ -228,15 +308,16 @@ size_t ObservedIn(const ScenarioData& data, const sim::ChangeCloud& gt, int32_t 
 // Why the misses were missed: the state, in the other session's octree `other`, of the
 // unchanged points within 5 cm of a true change of `label` (unknown / occupied / free / in
 // between, by the change options' evidence thresholds).
-std::string MissedBecause(const ScenarioData& data, const std::vector<Eigen::Vector3f>& unchanged,
-                          const sim::ChangeCloud& gt, int32_t label, const octomap::OcTree& other) {
+std::string MissedBecause(const Eigen::Isometry3d& world_T_map,
+                          const std::vector<Eigen::Vector3f>& unchanged, const sim::ChangeCloud& gt,
+                          int32_t label, const octomap::OcTree& other) {
   std::vector<Eigen::Vector3f> truth;
   for (size_t i = 0; i < gt.points.size(); ++i) {
     if (gt.labels[i] == label) truth.push_back(gt.points[i]);
   }
   if (truth.empty()) return "";
   const core::PointIndex index(truth);
-  const Eigen::Isometry3f map_T_world = data.world_T_map.inverse().cast<float>();
+  const Eigen::Isometry3f map_T_world = world_T_map.inverse().cast<float>();
   size_t unknown = 0, occupied = 0, free = 0, between = 0;
   for (const auto& u : unchanged) {
     if (!index.AnyWithin(u, 0.05)) continue;
@@ -269,10 +350,13 @@ void TableII(const ScenarioData& data, const char* poses) {
       auto r = core::change::DetectChanges(p.octree.get(), *c.octree, g_change_options);
       if (!r.ok()) continue;
       const auto gt = sim::ChangedSurfaces(p.world, c.world, 0.01, Bounds({&p, &c}));
-      const auto added = ToWorld(data, *r->added), removed = ToWorld(data, *r->removed);
+      const Eigen::Isometry3d world_T_map = RefineByIcp(
+          AlignedToTruth(data, {&p, &c}), {p.octree.get(), c.octree.get()}, c.world,
+          Bounds({&p, &c}, 6.0));
+      const auto added = ToWorld(world_T_map, *r->added), removed = ToWorld(world_T_map, *r->removed);
       const core::UnchangedPoints unchanged{
-          core::PointsNotIn(ToWorld(data, *p.octree), removed),
-          core::PointsNotIn(ToWorld(data, *c.octree), added)};
+          core::PointsNotIn(ToWorld(world_T_map, *p.octree), removed),
+          core::PointsNotIn(ToWorld(world_T_map, *c.octree), added)};
       auto e = core::EvaluateChanges(added, removed, gt.points, gt.labels, {}, &unchanged);
       if (!e.ok()) continue;
       const auto& a = e->all;
@@ -283,11 +367,11 @@ void TableII(const ScenarioData& data, const char* poses) {
           p.merged ? "" : " [prior: gt poses]", c.merged ? "" : " [current: gt poses]");
       for (const auto* kind : {&e->added, &e->removed}) {
         const bool is_added = kind == &e->added;
-        const size_t observed = is_added ? ObservedIn(data, gt, sim::kChangeAdded, *p.octree)
-                                         : ObservedIn(data, gt, sim::kChangeRemoved, *c.octree);
+        const size_t observed = is_added ? ObservedIn(world_T_map, gt, sim::kChangeAdded, *p.octree)
+                                         : ObservedIn(world_T_map, gt, sim::kChangeRemoved, *c.octree);
         const std::string missed =
-            is_added ? MissedBecause(data, unchanged.after, gt, sim::kChangeAdded, *p.octree)
-                     : MissedBecause(data, unchanged.before, gt, sim::kChangeRemoved, *c.octree);
+            is_added ? MissedBecause(world_T_map, unchanged.after, gt, sim::kChangeAdded, *p.octree)
+                     : MissedBecause(world_T_map, unchanged.before, gt, sim::kChangeRemoved, *c.octree);
         std::printf(
             "      %-7s P %5.1f %%  R %5.1f %%  (TP %zu, FP %zu, FN %zu; %zu of %zu true points "
             "in voxels the %s session observed; %s there)\n",
@@ -322,22 +406,6 @@ std::vector<Eigen::Vector3f> KeptCloudPoints(const ScenarioData& data,
   return kept;
 }
 
-// Points below the band of 15 cm under the lowest ceiling. The simulator's surface sampling
-// leaves the ceilings out (SampleSurfaces gives a 7 x 8 m office floor 1.6 M points and its
-// ceiling none), so ceiling points would be scored against the nearest wall.
-std::vector<Eigen::Vector3f> BelowCeiling(const std::vector<Eigen::Vector3f>& points,
-                                          const sim::World& world) {
-  double ceiling = std::numeric_limits<double>::infinity();
-  for (const auto& r : world.rooms) {
-    if (r.has_ceiling) ceiling = std::min(ceiling, r.ceiling_z);
-  }
-  std::vector<Eigen::Vector3f> below;
-  for (const auto& p : points) {
-    if (p.z() < ceiling - 0.15) below.push_back(p);
-  }
-  return below;
-}
-
 void PrintQuality(const char* what, const std::vector<Eigen::Vector3f>& points,
                   const std::vector<Eigen::Vector3f>& gt) {
   auto q = core::EvaluateMap(points, gt);
@@ -354,15 +422,15 @@ void MapRow(const ScenarioData& data, const std::vector<const SessionData*>& ses
   auto lifelong = core::change::ReplayLifelong(nullptr, chain, g_change_options);
   if (!lifelong.ok()) return;
   const auto gt = sim::SampleSurfaces(sim::BuildMesh(world), 0.01, Bounds(sessions, 6.0));
-  const auto voxels = ToWorld(data, *lifelong->lifelong);
+  const Eigen::Isometry3d world_T_map =
+      RefineByIcp(AlignedToTruth(data, sessions), chain, world, Bounds(sessions, 6.0));
+  const auto voxels = ToWorld(world_T_map, *lifelong->lifelong);
   auto cloud = KeptCloudPoints(data, sessions, *lifelong->lifelong);
-  const Eigen::Isometry3f T = data.world_T_map.cast<float>();
+  const Eigen::Isometry3f T = world_T_map.cast<float>();
   for (auto& p : cloud) p = T * p;
   std::printf("  %s\n", label.c_str());
   PrintQuality("voxel centres", voxels, gt);
-  PrintQuality("voxel centres below ceiling band", BelowCeiling(voxels, world), gt);
   PrintQuality("cloud points in occupied voxels", cloud, gt);
-  PrintQuality("  ... below ceiling band", BelowCeiling(cloud, world), gt);
 }
 
 void TableIII(const ScenarioData& data, const char* poses) {
@@ -392,6 +460,7 @@ int Run(const std::string& name, uint64_t seed, const std::filesystem::path& kee
   if (!gt_only) {
     const core::Status merged = Merge(&*data, *(*store)->store);
     if (!merged.ok()) std::fprintf(stderr, "merge failed: %s\n", merged.ToString().c_str());
+    PrintPlacement(*data);
   }
   for (bool gt_poses : {false, true}) {
     if (gt_only && !gt_poses) continue;

@@ -147,10 +147,13 @@ TEST(PointIndexTest, NearestMatchesBruteForce) {
     double best = 1e9;
     for (const auto& p : points) best = std::min(best, double((p - q).norm()));
     ASSERT_NEAR(index.NearestDistance(q), best, 1e-6);
+    ASSERT_NE(index.NearestPoint(q), nullptr);
+    EXPECT_NEAR((*index.NearestPoint(q) - q).norm(), best, 1e-6);
     EXPECT_EQ(index.AnyWithin(q, best * 1.01), true);
     EXPECT_EQ(index.AnyWithin(q, best * 0.99), false);
   }
   EXPECT_TRUE(std::isinf(PointIndex({}).NearestDistance({0, 0, 0})));
+  EXPECT_EQ(PointIndex({}).NearestPoint({0, 0, 0}), nullptr);
 }
 
 }  // namespace
