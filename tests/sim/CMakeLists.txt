@@ -43,6 +43,8 @@ exomap_add_test(euroc_scenario_test SOURCES euroc_scenario_test.cc LIBS exomap_s
 
 # --- simA tests ---
 exomap_add_test(sim_world_test SOURCES world_test.cc LIBS exomap_sim)
+exomap_add_test(sim_mesh_test SOURCES mesh_test.cc LIBS exomap_sim)
 exomap_add_test(sim_renderer_test SOURCES renderer_test.cc LIBS exomap_sim)
+exomap_add_test(sim_texture_test SOURCES texture_test.cc LIBS exomap_sim)
 exomap_add_test(sim_session_test SOURCES session_sim_test.cc LIBS exomap_sim)
 exomap_add_test(sim_scenario_test SOURCES scenario_test.cc LIBS exomap_sim)

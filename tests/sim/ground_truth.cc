@@ -19,6 +19,10 @@ Eigen::AlignedBox3f GroundTruthBounds(const World& world, const Trajectory& traj
   }
   for (const auto& w : world.walls) z_hi = std::max(z_hi, w.base_z + w.height);
   for (const auto& o : world.objects) z_hi = std::max(z_hi, o.position.z() + o.size.z());
+  for (const auto& r : world.ramps) {
+    z_lo = std::min({z_lo, r.z_from, r.z_to});
+    z_hi = std::max({z_hi, r.z_from, r.z_to});
+  }
   const Eigen::Vector2d m(margin, margin);
   return Eigen::AlignedBox3f(Eigen::Vector3f((xy.min() - m).x(), (xy.min() - m).y(), z_lo - 0.05),
                              Eigen::Vector3f((xy.max() + m).x(), (xy.max() + m).y(), z_hi + 0.05));

@@ -21,7 +21,8 @@ struct GroundTruthOptions {
 };
 
 // The region of the world ground truth covers: the trajectory's x, y box plus margin,
-// from just below the lowest floor to just above the highest ceiling or wall.
+// from just below the lowest floor or ramp to just above the highest ceiling, wall, object
+// or ramp.
 Eigen::AlignedBox3f GroundTruthBounds(const World& world, const Trajectory& trajectory,
                                       double margin);
 

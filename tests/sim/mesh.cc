@@ -16,7 +16,38 @@ int TextureIndex(const World& w, const std::string& id) {
   return t == nullptr ? -1 : static_cast<int>(t - w.textures.data());
 }
 
-// Adds a triangle with an explicit surface frame.
+// Returns h with v mixed in (splitmix64 finaliser): deterministic on every platform.
+uint64_t MixKey(uint64_t h, int64_t v) {
+  uint64_t x = h ^ (static_cast<uint64_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2));
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Returns a length in whole centimetres, rounding on a grid 3.7 mm off the round numbers,
+// so that float noise on hand-written sizes (multiples of 5 mm) never changes the result.
+int64_t QuantizeLength(double metres) {
+  return static_cast<int64_t>(std::floor(metres * 100 + 0.37));
+}
+
+// Returns a key of the plane with unit `normal` at signed distance `offset` from the origin
+// of the frame they are given in, mixed with `salt`; equal planes give equal keys.
+uint32_t PlaneKey(uint64_t salt, const Vector3d& normal, double offset) {
+  uint64_t h = salt;
+  for (int k = 0; k < 3; ++k) h = MixKey(h, std::llround(normal[k] * 64));
+  h = MixKey(h, QuantizeLength(offset));
+  return static_cast<uint32_t>(h >> 32);
+}
+
+// The surface key of a structure face holding point `a`: its plane and its texture origin.
+uint32_t StructureKey(const Face& f, const Vector3d& a) {
+  uint64_t salt = 0x5EEDull;
+  for (int k = 0; k < 3; ++k) salt = MixKey(salt, QuantizeLength(f.origin[k]));
+  const Vector3d n = f.normal.cast<double>();
+  return PlaneKey(salt, n, n.dot(a));
+}
+
+// Adds a triangle with an explicit surface frame (and the structure key of its plane).
 void AddTri(Mesh* m, const Vector3d& a, const Vector3d& b, const Vector3d& c, const Face& f) {
   const int i = static_cast<int>(m->vertices.size());
   m->vertices.push_back(a.cast<float>());
@@ -24,6 +55,7 @@ void AddTri(Mesh* m, const Vector3d& a, const Vector3d& b, const Vector3d& c, co
   m->vertices.push_back(c.cast<float>());
   m->triangles.emplace_back(i, i + 1, i + 2);
   m->faces.push_back(f);
+  m->faces.back().surface_key = StructureKey(f, a);
 }
 
 Face MakeFace(const Vector3d& origin, const Vector3d& normal, const Vector3d& u, int tex, int obj) {
@@ -272,15 +304,55 @@ void AddCylinder(const Object& o, int tex, int obj, Mesh* m) {
   }
 }
 
-}  // namespace
+// Points of triangle a b c on the grid of `spacing` in its face's (u, v) frame, each placed
+// on the triangle itself. The face frame only fixes the grid: its origin need not lie in the
+// triangle's plane (a box's top shares the texture origin at the box's base, a ceiling the
+// world origin), so positions come from the barycentric coordinates, never from origin +
+// s u + q v. Empty when the triangle is degenerate in that frame.
+std::vector<Vector3f> SampleTriangle(const Vector3f& a, const Vector3f& b, const Vector3f& c,
+                                     const Face& f, double spacing) {
+  auto uv = [&](const Vector3f& p) {
+    return Vector2d((p - f.origin).dot(f.u), (p - f.origin).dot(f.v));
+  };
+  const Vector2d A = uv(a), B = uv(b), C = uv(c);
+  const double det = (B - A).x() * (C - A).y() - (B - A).y() * (C - A).x();
+  if (std::abs(det) < 1e-12) return {};
+  std::vector<Vector3f> out;
+  const Vector2d lo = A.cwiseMin(B).cwiseMin(C), hi = A.cwiseMax(B).cwiseMax(C);
+  for (double s = std::ceil(lo.x() / spacing) * spacing; s <= hi.x(); s += spacing) {
+    for (double q = std::ceil(lo.y() / spacing) * spacing; q <= hi.y(); q += spacing) {
+      const Vector2d P(s, q);
+      const double l1 = ((P - A).x() * (C - A).y() - (P - A).y() * (C - A).x()) / det;
+      const double l2 = ((B - A).x() * (P - A).y() - (B - A).y() * (P - A).x()) / det;
+      if (l1 < -1e-9 || l2 < -1e-9 || l1 + l2 > 1 + 1e-9) continue;
+      out.push_back(a + static_cast<float>(l1) * (b - a) + static_cast<float>(l2) * (c - a));
+    }
+  }
+  return out;
+}
 
-void AppendObjectMesh(const World& world, const Object& o, int object_index, Mesh* m) {
+// Gives the faces from `first` on the keys of object `o`: its name and each face's plane in
+// the object's frame T, so that a moved object keeps its look.
+void SetObjectKeys(const Object& o, const Eigen::Isometry3d& T, size_t first, Mesh* m) {
+  uint64_t salt = 0x0B1Eull;
+  for (const char ch : o.name) salt = MixKey(salt, static_cast<unsigned char>(ch));
+  const Eigen::Isometry3d T_inv = T.inverse();
+  for (size_t t = first; t < m->faces.size(); ++t) {
+    Face& f = m->faces[t];
+    const Vector3d a = T_inv * m->vertices[m->triangles[t][0]].cast<double>();
+    const Vector3d n = T_inv.linear() * f.normal.cast<double>();
+    f.surface_key = PlaneKey(salt, n, n.dot(a));
+  }
+}
+
+// Appends the triangles of one object of any kind.
+void AppendObjectTriangles(const World& world, const Object& o, int object_index,
+                           const Eigen::Isometry3d& T, Mesh* m) {
   const int tex = TextureIndex(world, o.texture);
   if (o.kind == "cylinder") {
     AddCylinder(o, tex, object_index, m);
     return;
   }
-  const auto T = PlanarFrame(o.position.head<2>(), o.yaw, o.position.z());
   const double hx = o.size.x() / 2, hy = o.size.y() / 2, h = o.size.z();
   const Vector3d tex_origin(-hx, -hy, 0);
   if (o.kind == "box") {
@@ -301,6 +373,15 @@ void AppendObjectMesh(const World& world, const Object& o, int object_index, Mes
       AddBox(m, leg, tex_origin, tex, object_index);
     }
   }
+}
+
+}  // namespace
+
+void AppendObjectMesh(const World& world, const Object& o, int object_index, Mesh* m) {
+  const auto T = PlanarFrame(o.position.head<2>(), o.yaw, o.position.z());
+  const size_t first = m->faces.size();
+  AppendObjectTriangles(world, o, object_index, T, m);
+  SetObjectKeys(o, T, first, m);
 }
 
 Mesh BuildMesh(const World& world) {
@@ -324,23 +405,8 @@ std::vector<Vector3f> SampleSurfaces(const Mesh& mesh, double spacing,
     tb.extend(b);
     tb.extend(c);
     if (!bounds.intersects(tb)) continue;
-    const Face& f = mesh.faces[t];
-    auto uv = [&](const Vector3f& p) {
-      return Eigen::Vector2d((p - f.origin).dot(f.u), (p - f.origin).dot(f.v));
-    };
-    const Eigen::Vector2d A = uv(a), B = uv(b), C = uv(c);
-    const double det = (B - A).x() * (C - A).y() - (B - A).y() * (C - A).x();
-    if (std::abs(det) < 1e-12) continue;
-    const Eigen::Vector2d lo = A.cwiseMin(B).cwiseMin(C), hi = A.cwiseMax(B).cwiseMax(C);
-    for (double s = std::ceil(lo.x() / spacing) * spacing; s <= hi.x(); s += spacing) {
-      for (double q = std::ceil(lo.y() / spacing) * spacing; q <= hi.y(); q += spacing) {
-        const Eigen::Vector2d P(s, q);
-        const double l1 = ((P - A).x() * (C - A).y() - (P - A).y() * (C - A).x()) / det;
-        const double l2 = ((B - A).x() * (P - A).y() - (B - A).y() * (P - A).x()) / det;
-        if (l1 < -1e-9 || l2 < -1e-9 || l1 + l2 > 1 + 1e-9) continue;
-        const Vector3f p = f.origin + static_cast<float>(s) * f.u + static_cast<float>(q) * f.v;
-        if (bounds.contains(p)) out.push_back(p);
-      }
+    for (const Vector3f& p : SampleTriangle(a, b, c, mesh.faces[t], spacing)) {
+      if (bounds.contains(p)) out.push_back(p);
     }
   }
   return out;

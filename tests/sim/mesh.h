@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstdint>
 #include <vector>
 
 #include "tests/sim/world.h"
@@ -17,6 +18,10 @@ struct Face {
   Eigen::Vector3f u = Eigen::Vector3f::UnitX();
   Eigen::Vector3f v = Eigen::Vector3f::UnitY();
   Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  // outward
+  // Tells surfaces apart for texturing (texture.h): a hash of the surface's plane and
+  // origin, for objects of the object's name and the plane in the object's frame, so that
+  // an unchanged (or only moved) surface keeps its look across worlds.
+  uint32_t surface_key = 0;
 };
 
 // Triangles with one Face per triangle.
@@ -34,7 +39,9 @@ Mesh BuildMesh(const World& world);
 void AppendObjectMesh(const World& world, const Object& object, int object_index, Mesh* mesh);
 
 // Returns points on the mesh's surfaces on a grid of `spacing` metres in each surface's
-// frame, keeping those inside `bounds`. Deterministic order.
+// (u, v) frame, about area / spacing^2 per triangle, each on its triangle (floors, ceilings,
+// wall faces and tops, object tops and undersides, ramps, steps alike), keeping those
+// inside `bounds`. Deterministic order.
 std::vector<Eigen::Vector3f> SampleSurfaces(const Mesh& mesh, double spacing,
                                             const Eigen::AlignedBox3f& bounds);
 

@@ -120,7 +120,7 @@ cv::Mat Renderer::RenderColor(const core::CameraCalibration& cam, const Eigen::I
       if (f.texture >= 0) {
         const Eigen::Vector3f q = p - f.origin;
         const double footprint = h.t * inv_f / std::max(cos_i, 0.2f);
-        c = SampleTexture(textures_[f.texture], q.dot(f.u), q.dot(f.v), footprint);
+        c = SampleTexture(textures_[f.texture], q.dot(f.u), q.dot(f.v), footprint, f.surface_key);
       }
       crow[x] =
           cv::Vec3b(cv::saturate_cast<uchar>(c[0] * shade), cv::saturate_cast<uchar>(c[1] * shade),

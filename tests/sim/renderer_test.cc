@@ -149,6 +149,68 @@ TEST(Renderer, StereoRightImageIsShiftedByTheBaseline) {
   EXPECT_GT(cv::norm(v.color, v.right, cv::NORM_L1), 0);
 }
 
+// Mean absolute colour difference (0..255) over the pixels that both views see on a plane
+// facing the camera at `depth`; sets *pixels to their count.
+double WallDifference(const RenderedView& a, const RenderedView& b, float depth, int* pixels) {
+  double sum = 0;
+  *pixels = 0;
+  for (int y = 0; y < a.color.rows; ++y) {
+    for (int x = 0; x < a.color.cols; ++x) {
+      if (std::abs(a.true_depth.at<float>(y, x) - depth) > 1e-3f ||
+          std::abs(b.true_depth.at<float>(y, x) - depth) > 1e-3f) {
+        continue;
+      }
+      const cv::Vec3b p = a.color.at<cv::Vec3b>(y, x), q = b.color.at<cv::Vec3b>(y, x);
+      for (int c = 0; c < 3; ++c) sum += std::abs(p[c] - q[c]);
+      ++*pixels;
+    }
+  }
+  return *pixels > 0 ? sum / (3.0 * *pixels) : 0.0;
+}
+
+// Two brick walls on parallel lines, both seen from their +y side, same texture, same u.
+World ParallelWalls() {
+  return *ParseWorldYaml(R"(name: parallel
+textures:
+  - {id: brick, type: brick, color: [170, 80, 60], seed: 2, tile_size_m: 1.2}
+walls:
+  - {from: [0, 0], to: [8, 0], texture: brick}
+  - {from: [0, 3], to: [8, 3], texture: brick}
+)",
+                         "parallel walls");
+}
+
+TEST(Renderer, AWallDoesNotRepeatItsTile) {
+  const auto r = MakeRenderer(ParallelWalls());
+  const core::CameraCalibration cam = DefaultThighCamera(160, 120);
+  DepthNoiseOptions exact;
+  exact.enabled = false;
+  // 0.95 m in front of the face at y = 0.05, then one tile (1.2 m) and two tiles further on.
+  const RenderedView here = r->Render(cam, LookAlong(2.0, 1.0, 1.3, -M_PI / 2), exact, 1);
+  for (int k = 1; k <= 2; ++k) {
+    const RenderedView on = r->Render(cam, LookAlong(2.0 + 1.2 * k, 1.0, 1.3, -M_PI / 2), exact, 1);
+    int pixels = 0;
+    const double d = WallDifference(here, on, 0.95f, &pixels);
+    ASSERT_GT(pixels, cam.width * cam.height / 2);
+    EXPECT_GT(d, 15.0) << k << " tiles along the wall look the same (perceptual aliasing)";
+  }
+  const RenderedView again = r->Render(cam, LookAlong(2.0, 1.0, 1.3, -M_PI / 2), exact, 1);
+  EXPECT_EQ(cv::norm(here.color, again.color, cv::NORM_INF), 0);
+}
+
+TEST(Renderer, ParallelWallsWithOneTextureLookDifferent) {
+  const auto r = MakeRenderer(ParallelWalls());
+  const core::CameraCalibration cam = DefaultThighCamera(160, 120);
+  DepthNoiseOptions exact;
+  exact.enabled = false;
+  const RenderedView first = r->Render(cam, LookAlong(2.0, 1.0, 1.3, -M_PI / 2), exact, 1);
+  const RenderedView second = r->Render(cam, LookAlong(2.0, 4.0, 1.3, -M_PI / 2), exact, 1);
+  int pixels = 0;
+  const double d = WallDifference(first, second, 0.95f, &pixels);
+  ASSERT_GT(pixels, cam.width * cam.height / 2);
+  EXPECT_GT(d, 15.0) << "the same (u, v) on two walls shows the same pixels";
+}
+
 TEST(Renderer, OrbFindsSeveralHundredFeaturesPerFrame) {
   const World w = testing::TestWorld();
   const auto r = MakeRenderer(w);

@@ -1,5 +1,6 @@
 #include "tests/sim/texture.h"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -19,13 +20,33 @@ double Hash01(uint32_t seed, int x, int y) {
   return static_cast<double>(h >> 11) / static_cast<double>(1ull << 53);
 }
 
-// Value noise on a lattice of `period` cells across the tile, wrapping at the tile edge.
-double ValueNoise(uint32_t seed, double x, double y, int period) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+// A 64-bit finaliser (splitmix64): every input bit affects every output bit.
+uint64_t MixBits(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// The corner values of value noise with `period` cells across the tile (wrapping).
+struct NoiseLattice {
+  int period = 1;
+  std::vector<double> values;  // Hash01 of each corner, row-major
+
+  NoiseLattice(uint32_t seed, int cells) : period(cells), values(cells * cells) {
+    for (int j = 0; j < cells; ++j) {
+      for (int i = 0; i < cells; ++i) values[j * cells + i] = Hash01(seed, i, j);
+    }
+  }
+  // The value at corner (i, j), i and j >= 0.
+  double At(int i, int j) const { return values[(j % period) * period + i % period]; }
+};
+
+// Value noise at (x, y) >= 0 in lattice cells, wrapping at the tile edge.
+double ValueNoise(const NoiseLattice& lattice, double x, double y) {
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
   const double fx = x - x0, fy = y - y0;
-  auto h = [&](int i, int j) {
-    return Hash01(seed, ((i % period) + period) % period, ((j % period) + period) % period);
-  };
+  auto h = [&](int i, int j) { return lattice.At(i, j); };
   const double sx = fx * fx * (3 - 2 * fx), sy = fy * fy * (3 - 2 * fy);
   const double a = h(x0, y0) + sx * (h(x0 + 1, y0) - h(x0, y0));
   const double b = h(x0, y0 + 1) + sx * (h(x0 + 1, y0 + 1) - h(x0, y0 + 1));
@@ -38,15 +59,18 @@ cv::Scalar Jitter(const Texture& t, std::mt19937& rng, double amount) {
   return cv::Scalar(c(t.color.z()), c(t.color.y()), c(t.color.x()));  // BGR
 }
 
+// Scales each pixel's brightness by 1 + amplitude * (four octaves of value noise).
 void AddFractalNoise(cv::Mat* img, uint32_t seed, double amplitude) {
   const int n = img->rows;
+  std::vector<NoiseLattice> octaves;
+  for (int o = 0, period = 8; o < 4; ++o, period *= 2) octaves.emplace_back(seed + o, period);
   for (int y = 0; y < n; ++y) {
     auto* row = img->ptr<cv::Vec3b>(y);
     for (int x = 0; x < n; ++x) {
       double v = 0, w = 0.5;
-      for (int o = 0, period = 8; o < 4; ++o, period *= 2, w *= 0.5) {
-        v += w *
-             (ValueNoise(seed + o, x * period / double(n), y * period / double(n), period) - 0.5);
+      for (int o = 0; o < 4; ++o, w *= 0.5) {
+        const int period = octaves[o].period;
+        v += w * (ValueNoise(octaves[o], x * period / double(n), y * period / double(n)) - 0.5);
       }
       for (int c = 0; c < 3; ++c) {
         row[x][c] = cv::saturate_cast<uchar>(row[x][c] * (1.0 + amplitude * 2 * v));
@@ -126,29 +150,141 @@ cv::Mat MakeProceduralTile(const Texture& t, int size_px) {
   return img;
 }
 
+namespace {
+
+// The texture with the seed of tile variant `k` (variant 0 keeps the texture's own seed).
+Texture VariantOf(const Texture& t, int k) {
+  Texture v = t;
+  if (k > 0) v.seed = static_cast<uint32_t>(MixBits(t.seed + 0x51ED27u * k) >> 32);
+  return v;
+}
+
+// Level 0 and its halvings, down to 4 pixels, as CV_8UC3.
+std::vector<cv::Mat> MakePyramid(const cv::Mat& tile) {
+  std::vector<cv::Mat> levels = {tile};
+  while (levels.back().rows > 4) {
+    cv::Mat next;
+    cv::resize(levels.back(), next, levels.back().size() / 2, 0, 0, cv::INTER_AREA);
+    levels.push_back(next);
+  }
+  return levels;
+}
+
+// How one block of a surface looks: a place in one variant's tile, maybe mirrored.
+struct BlockLook {
+  int variant = 0;
+  bool mirror_u = false, mirror_v = false;
+  double source_u = 0, source_v = 0;  // where the block starts in the tile, in tiles (0..1)
+};
+
+// The look of block (i, j) of surface `key`: a pure function of its arguments.
+BlockLook LookOfBlock(const TextureImage& tex, uint32_t key, int64_t i, int64_t j) {
+  uint64_t h = (tex.seed ^ (static_cast<uint64_t>(key) << 32)) +
+               static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ull +
+               static_cast<uint64_t>(j) * 0xC2B2AE3D27D4EB4Full;
+  h = (h ^ (h >> 31)) * 0xBF58476D1CE4E5B9ull;  // one splitmix64 round: cheap, well mixed
+  h ^= h >> 29;
+  BlockLook look;
+  look.variant = static_cast<int>(((h & 0xFFFF) * tex.variants.size()) >> 16);
+  look.mirror_u = (h >> 16) & 1;
+  look.mirror_v = (h >> 17) & 1;
+  const uint64_t ru = (h >> 24) & 0xFFFFF, rv = (h >> 44) & 0xFFFFF;  // 20 bits each
+  if (tex.aligned_blocks) {  // keeps brick courses and checker squares whole
+    const uint64_t b = tex.blocks_per_tile;
+    look.source_u = static_cast<double>((ru * b) >> 20) / b;
+    look.source_v = static_cast<double>((rv * b) >> 20) / b;
+  } else {
+    look.source_u = static_cast<double>(ru) / (1 << 20);
+    look.source_v = static_cast<double>(rv) / (1 << 20);
+  }
+  return look;
+}
+
+// Returns floor(x) for |x| < 2^62, cheaper than std::floor without SSE 4.1.
+int64_t FloorToInt(double x) {
+  const int64_t t = static_cast<int64_t>(x);
+  return t - (x < static_cast<double>(t));
+}
+
+// Returns x in [-n, 2n) moved into [0, n) by whole periods n.
+double WrapOnce(double x, int n) {
+  if (x < 0) return x + n;
+  return x >= n ? x - n : x;
+}
+
+// Bilinear blend of texels (x0 | x1, y0 | y1) of a CV_8UC3 image with weights fx, fy.
+cv::Vec3f Bilinear(const cv::Mat& img, int x0, int x1, int y0, int y1, float fx, float fy) {
+  const uchar* r0 = img.ptr<uchar>(y0);
+  const uchar* r1 = img.ptr<uchar>(y1);
+  const uchar *p00 = r0 + 3 * x0, *p01 = r0 + 3 * x1, *p10 = r1 + 3 * x0, *p11 = r1 + 3 * x1;
+  const float w00 = (1 - fx) * (1 - fy), w01 = fx * (1 - fy), w10 = (1 - fx) * fy, w11 = fx * fy;
+  cv::Vec3f out;
+  for (int c = 0; c < 3; ++c) {
+    out[c] = w00 * p00[c] + w01 * p01[c] + w10 * p10[c] + w11 * p11[c];
+  }
+  return out;
+}
+
+// Bilinear sample of a square CV_8UC3 image at pixel coordinates (x, y) in [-n, 2n) (n its
+// side), wrapping at the edges.
+cv::Vec3f SampleWrapped(const cv::Mat& img, double x, double y) {
+  const int n = img.rows;
+  x = WrapOnce(x, n);
+  y = WrapOnce(y, n);
+  const int x0 = std::min(static_cast<int>(x), n - 1), y0 = std::min(static_cast<int>(y), n - 1);
+  const int x1 = x0 + 1 < n ? x0 + 1 : 0, y1 = y0 + 1 < n ? y0 + 1 : 0;
+  return Bilinear(img, x0, x1, y0, y1, static_cast<float>(x - x0), static_cast<float>(y - y0));
+}
+
+// Bilinear sample at pixel coordinates (x, y) that reads only the square of texels from
+// (lo_x, lo_y) of side `side` (clamping to its edge), so that a block's colours never
+// bleed into the surface block beside it, at any pyramid level.
+cv::Vec3f SampleClamped(const cv::Mat& img, double x, double y, int lo_x, int lo_y, int side) {
+  const int64_t fx0 = FloorToInt(x), fy0 = FloorToInt(y);
+  auto clamp = [&](int64_t i, int lo) {
+    return static_cast<int>(std::clamp<int64_t>(i, lo, lo + side - 1));
+  };
+  return Bilinear(img, clamp(fx0, lo_x), clamp(fx0 + 1, lo_x), clamp(fy0, lo_y),
+                  clamp(fy0 + 1, lo_y), static_cast<float>(x - fx0), static_cast<float>(y - fy0));
+}
+
+}  // namespace
+
+size_t TextureImage::MemoryBytes() const {
+  size_t bytes = 0;
+  for (const auto& pyramid : variants) {
+    for (const cv::Mat& level : pyramid) bytes += level.total() * level.elemSize();
+  }
+  return bytes;
+}
+
 core::StatusOr<TextureImage> MakeTextureImage(const Texture& texture,
-                                              const std::filesystem::path& base_dir, int size_px) {
-  cv::Mat tile;
+                                              const std::filesystem::path& base_dir, int size_px,
+                                              int blocks_per_tile) {
+  if (blocks_per_tile < 1 || blocks_per_tile > 64 || (blocks_per_tile & (blocks_per_tile - 1))) {
+    return core::InvalidArgument("texture '" + texture.id + "': blocks per tile " +
+                                 std::to_string(blocks_per_tile) + " is not a power of two <= 64");
+  }
   try {
+    TextureImage out;
+    out.tile_size_m = texture.tile_size_m;
+    out.seed = texture.seed;
     if (texture.type == "photo") {
       const auto path = base_dir / texture.image;
-      tile = cv::imread(path.string(), cv::IMREAD_COLOR);
+      cv::Mat tile = cv::imread(path.string(), cv::IMREAD_COLOR);
       if (tile.empty()) {
         return core::NotFound("texture '" + texture.id + "': cannot read image " + path.string());
       }
       cv::resize(tile, tile, cv::Size(size_px, size_px), 0, 0, cv::INTER_AREA);
+      // One image only: every tile is it, mirrored and shifted (wrapping) per tile, so that
+      // no two tiles line up; its features still recur every tile, unlike procedural ones.
+      out.variants.push_back(MakePyramid(tile));
     } else {
-      tile = MakeProceduralTile(texture, size_px);
-    }
-    TextureImage out;
-    out.tile_size_m = texture.tile_size_m;
-    cv::Mat level;
-    tile.convertTo(level, CV_32FC3);
-    out.levels.push_back(level);
-    while (out.levels.back().rows > 4) {
-      cv::Mat next;
-      cv::resize(out.levels.back(), next, out.levels.back().size() / 2, 0, 0, cv::INTER_AREA);
-      out.levels.push_back(next);
+      for (int k = 0; k < kProceduralTileVariants; ++k) {
+        out.variants.push_back(MakePyramid(MakeProceduralTile(VariantOf(texture, k), size_px)));
+      }
+      out.blocks_per_tile = blocks_per_tile;
+      out.aligned_blocks = blocks_per_tile > 1;
     }
     return out;
   } catch (const cv::Exception& e) {
@@ -156,25 +292,29 @@ core::StatusOr<TextureImage> MakeTextureImage(const Texture& texture,
   }
 }
 
-cv::Vec3f SampleTexture(const TextureImage& tex, double u, double v, double footprint_m) {
-  const int n0 = tex.levels[0].rows;
-  const double texel = tex.tile_size_m / n0;
+cv::Vec3f SampleTexture(const TextureImage& tex, double u, double v, double footprint_m,
+                        uint32_t surface_key) {
+  const std::vector<cv::Mat>& first = tex.variants[0];
+  const double texel = tex.tile_size_m / first[0].rows;
   int level = 0;
   if (footprint_m > texel) {
     level = std::min(static_cast<int>(std::log2(footprint_m / texel)),
-                     static_cast<int>(tex.levels.size()) - 1);
+                     static_cast<int>(first.size()) - 1);
   }
-  const cv::Mat& img = tex.levels[level];
-  const int n = img.rows;
-  double x = u / tex.tile_size_m * n - 0.5, y = v / tex.tile_size_m * n - 0.5;
-  x -= std::floor(x / n) * n;
-  y -= std::floor(y / n) * n;
-  const int x0 = std::min(static_cast<int>(x), n - 1), y0 = std::min(static_cast<int>(y), n - 1);
-  const int x1 = (x0 + 1) % n, y1 = (y0 + 1) % n;
-  const float fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
-  const cv::Vec3f a = img.at<cv::Vec3f>(y0, x0) * (1 - fx) + img.at<cv::Vec3f>(y0, x1) * fx;
-  const cv::Vec3f b = img.at<cv::Vec3f>(y1, x0) * (1 - fx) + img.at<cv::Vec3f>(y1, x1) * fx;
-  return a * (1 - fy) + b * fy;
+  const double blocks_per_m = tex.blocks_per_tile / tex.tile_size_m;
+  const double bu = u * blocks_per_m, bv = v * blocks_per_m;
+  const int64_t cell_u = FloorToInt(bu), cell_v = FloorToInt(bv);
+  const BlockLook look = LookOfBlock(tex, surface_key, cell_u, cell_v);
+  const double in_u = bu - cell_u, in_v = bv - cell_v;  // 0..1 across the block
+  const cv::Mat& img = tex.variants[look.variant][level];
+  const int n = img.rows, block_px = std::max(1, n / tex.blocks_per_tile);
+  const double x0 = look.source_u * n, y0 = look.source_v * n;  // the source block's corner
+  const double x = x0 + (look.mirror_u ? 1 - in_u : in_u) * block_px - 0.5;
+  const double y = y0 + (look.mirror_v ? 1 - in_v : in_v) * block_px - 0.5;
+  if (!tex.aligned_blocks) return SampleWrapped(img, x, y);
+  const int last = n - block_px;  // levels smaller than blocks_per_tile: blocks of 1 texel
+  return SampleClamped(img, x, y, std::min(static_cast<int>(x0 + 0.5), last),
+                       std::min(static_cast<int>(y0 + 0.5), last), block_px);
 }
 
 }  // namespace exomap::sim

@@ -22,7 +22,7 @@ struct Texture {
   std::string type = "noise";            // "noise", "brick", "poster", "checker", "plain", "photo"
   Eigen::Vector3d color{180, 180, 180};  // base colour, RGB 0..255
   uint32_t seed = 0;                     // procedural pattern seed
-  double tile_size_m = 1.0;              // metres covered by one repeat of the pattern
+  double tile_size_m = 1.0;              // metres covered by one tile (texture.h varies tiles)
   std::string image;                     // "photo": image path, relative to the world file's folder
 };
 
