@@ -57,10 +57,15 @@ struct IntraSessionLoopOptions {
 // map: two edges p1->q1 and p2->q2 agree when the map's T_p1_p2 and the new session's own
 // T_q1_q2 close the loop p1 q1 q2 p2 within `gate` (s = path between q1 and q2). The edge
 // most others agree with wins and only those agreeing with it are kept, so a cluster of
-// look-alike places does not pull the session away from the true one.
+// look-alike places does not pull the session away from the true one. A part of the map
+// that fewer than `min_support` agreeing edges reach gets none of them: one or two
+// registrations of a small, far region can agree by chance (7 m off in the simulator's
+// `human` scenario), and the session is better left disconnected there until a later
+// session links it.
 struct EdgeConsistencyOptions {
   bool enabled = true;
   DriftGate gate{0.5, 0.1, 0.15, 0.01};
+  int min_support = 3;
 };
 
 // How a session is merged. Defaults follow the paper and the stages' own defaults.

@@ -185,7 +185,7 @@ StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     const std::vector<InterSessionEdge>& edges, const MapState& previous,
     const SessionHeader& new_header, const EdgeConsistencyOptions& options, int* dropped) {
   *dropped = 0;
-  if (!options.enabled || edges.size() < 2 || previous.sessions.empty()) return edges;
+  if (!options.enabled || previous.sessions.empty()) return edges;
   std::map<std::string, int> index;
   for (size_t i = 0; i < previous.sessions.size(); ++i) index[previous.sessions[i]] = i;
   std::vector<std::pair<int, int>> links;
@@ -234,7 +234,8 @@ StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
   }
   std::vector<InterSessionEdge> kept;
   for (size_t i = 0; i < n; ++i) {
-    if (part[i] < 0 || agree(winner.at(part[i]), i)) {
+    const bool supported = part[i] >= 0 && best_votes.at(part[i]) >= options.min_support;
+    if (part[i] < 0 || (supported && agree(winner.at(part[i]), i))) {
       kept.push_back(edges[i]);
     } else {
       ++*dropped;

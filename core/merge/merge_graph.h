@@ -33,7 +33,8 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
 
 // The registered edges of a merge (all from merged sessions to `new_header`'s session) that
 // agree, per part of the map, with the edge most others agree with (EdgeConsistencyOptions),
-// in input order; *dropped counts the others. Edges whose map vertex has no pose are kept.
+// in input order, and none into a part fewer than min_support of them agree on; *dropped
+// counts the others. Edges whose map vertex has no pose are kept.
 StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     const std::vector<InterSessionEdge>& edges, const MapState& previous,
     const SessionHeader& new_header, const EdgeConsistencyOptions& options, int* dropped);

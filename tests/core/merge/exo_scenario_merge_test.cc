@@ -129,12 +129,13 @@ TEST(ExoScenarioMergeTest, FiveSessionsMergeIntoOneConnectedMap) {
     const double ate = std::sqrt(sum / (first_of[s + 1] - first_of[s]));
     std::printf("%s ATE %.3f m\n", spec->sessions[s].name.c_str(), ate);
   }
-  // The ATE is reported, not asserted: the exo world's textures repeat exactly every tile
-  // (tests/sim/texture.cc), so look-alike places 5-15 m apart register as well as true ones
-  // and some survive the consistency checks (see the "wrong edge" lines above).
   const double ate = std::sqrt(total / estimate.size());
   std::printf("whole map: %zu poses, ATE %.3f m; simulation %.0f s, total %.0f s\n",
               estimate.size(), ate, simulation_s, SecondsSince(start));
+  // 0.131 m when written. While the simulator's textures repeated every tile, look-alike
+  // places metres apart registered and the map was 2.98 m off. A few registrations of small,
+  // far regions (a wall seen through a door) are still tenths of a metre off.
+  EXPECT_LT(ate, 0.5) << "the merged map is misplaced";
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "client/bundle/synthetic_bundle.h"
+#include "core/merge/merge_graph.h"
 #include "core/recognition/bow_vector.h"
 #include "tests/core/merge/merge_test_world.h"
 
@@ -179,8 +180,8 @@ TEST_F(MergeTest, OverlappingSessionMergesAndMatchesGroundTruth) {
     std::printf("inter-session edges: median error %.3f m, max %.3f m; map session ATE %.3f m\n",
                 edge_errors[edge_errors.size() / 2], edge_errors.back(), ate1);
   }
-  // A look-alike place (the walls' textures repeat) registered 3 m off the truth before the
-  // edge-consistency filter; no kept edge may be that far off.
+  // A look-alike place registered 3 m off the truth before the edge-consistency filter
+  // (while the simulator's textures repeated every tile); no kept edge may be that far off.
   ASSERT_FALSE(edge_errors.empty());
   EXPECT_LT(edge_errors.back(), 0.3);
   std::printf("session 2 ATE: merged %.3f m, raw odometry (true alignment) %.3f m\n", ate, raw);
@@ -347,6 +348,61 @@ TEST_F(MergeTest, MergeRefusesAStateTheIndexDoesNotHold) {
   ASSERT_TRUE(result2_->accepted);
   auto r = merger_->Merge(store(), *state1_, s2_->session.header.id);
   EXPECT_FALSE(r.ok());  // the index holds two sessions, the state one
+}
+
+// A map of one session "a" (vertices along x) and a new session "b" placed 1 m beside it:
+// edges a:k -> b:k that all say "b is 1 m to the side" agree with each other.
+struct ConsistencyCase {
+  MapState previous;
+  SessionHeader new_session;
+  std::vector<InterSessionEdge> Edges(int count) const {
+    std::vector<InterSessionEdge> edges;
+    for (int k = 0; k < count; ++k) {
+      InterSessionEdge e;
+      e.from_session = "a";
+      e.from_vertex = k;
+      e.to_session = "b";
+      e.to_vertex = k;
+      e.T_from_to.translation = Eigen::Vector3d(0, 1, 0);
+      e.inliers = 100;
+      edges.push_back(e);
+    }
+    return edges;
+  }
+};
+
+ConsistencyCase MakeConsistencyCase() {
+  ConsistencyCase c;
+  c.previous.sessions = {"a"};
+  c.new_session.id = "b";
+  for (int k = 0; k < 5; ++k) {
+    Pose p;
+    p.translation = Eigen::Vector3d(k, 0, 0);
+    c.previous.poses[{"a", k}] = p;
+    Vertex v;
+    v.id = k;
+    v.T_m_b = p;
+    c.new_session.vertices.push_back(v);
+  }
+  return c;
+}
+
+TEST(EdgeConsistencyTest, APartReachedByTooFewAgreeingEdgesGetsNone) {
+  const ConsistencyCase c = MakeConsistencyCase();
+  EdgeConsistencyOptions options;  // min_support 3
+  int dropped = 0;
+  auto two = KeepConsistentEdges(c.Edges(2), c.previous, c.new_session, options, &dropped);
+  ASSERT_TRUE(two.ok()) << two.status().ToString();
+  EXPECT_TRUE(two->empty()) << "two agreeing edges are not enough to join the map";
+  EXPECT_EQ(dropped, 2);
+  auto three = KeepConsistentEdges(c.Edges(3), c.previous, c.new_session, options, &dropped);
+  ASSERT_TRUE(three.ok());
+  EXPECT_EQ(three->size(), 3u);
+  EXPECT_EQ(dropped, 0);
+  options.min_support = 1;
+  auto one = KeepConsistentEdges(c.Edges(1), c.previous, c.new_session, options, &dropped);
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one->size(), 1u);
 }
 
 }  // namespace
