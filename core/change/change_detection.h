@@ -13,8 +13,9 @@
 // and misalignment: a changed voxel next to an occupied voxel of the other octree is a
 // surface that shifted, not a change (ChangeOptions::surface_tolerance_voxels), and change
 // blobs (26-connected components of finest voxels) smaller than
-// ChangeOptions::min_blob_voxels are dropped. The lifelong update uses every voxel O_c observed free
-// (eq. 2 with the unfiltered O_r), so a removed object leaves no remnants in O_l.
+// ChangeOptions::min_blob_voxels are dropped. The lifelong update uses every voxel O_c
+// observed free (eq. 2 with the unfiltered O_r), so a removed object leaves no remnants in
+// O_l.
 //
 // Following the optimisation (see docs/architecture.md, "Change detection"): a merge may move
 // earlier sessions. SessionsMoved says which moved by more than a tolerance (default half a
