@@ -15,12 +15,11 @@ struct Tally {
   double detected_distance_sum = 0, gt_distance_sum = 0;
 };
 
-// Counts the unchanged points inside the region lying within τ of a ground-truth change.
+// Counts the unchanged points inside the region lying within τ of a ground-truth change
+// (`gt_index` indexes the ground-truth points of this kind).
 size_t CountFalseNegatives(const std::vector<Eigen::Vector3f>& unchanged,
-                           const std::vector<Eigen::Vector3f>& gt, const PointIndex& region,
+                           const PointIndex& gt_index, const PointIndex& region,
                            const ChangeEvalOptions& options) {
-  if (gt.empty()) return 0;
-  const PointIndex gt_index(gt);
   size_t count = 0;
   for (const auto& u : unchanged) {
     if (region.AnyWithin(u, options.region_margin) && gt_index.AnyWithin(u, options.threshold))
@@ -52,6 +51,8 @@ Tally Score(const std::vector<Eigen::Vector3f>& detected, const std::vector<Eige
       tally.detected_distance_sum += dist;
       if (dist <= options.threshold) ++s.true_positives;
     }
+    if (unchanged != nullptr)
+      s.false_negatives = CountFalseNegatives(*unchanged, gt_index, region, options);
   }
   if (!in_region.empty()) {
     const PointIndex detected_index(in_region);
@@ -61,7 +62,6 @@ Tally Score(const std::vector<Eigen::Vector3f>& detected, const std::vector<Eige
       if (dist <= options.threshold) ++s.recalled;
     }
   }
-  if (unchanged != nullptr) s.false_negatives = CountFalseNegatives(*unchanged, gt, region, options);
   return tally;
 }
 

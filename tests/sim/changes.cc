@@ -24,10 +24,10 @@ const Object* FindObject(const World& w, const std::string& name) {
   return nullptr;
 }
 
-// Adds the samples of object `o` of world `w` that no surface of world `other` covers (within
-// one spacing): where a moved object overlaps its old place, or an added one stands against
-// a wall, nothing changed that a sensor could see.
-void AddSamples(const World& w, const Object& o, const World& other, int32_t label,
+// Adds the samples of object `o` of world `w` that no surface of `other` (the other world's
+// mesh) covers (within one spacing): where a moved object overlaps its old place, or an
+// added one stands against a wall, nothing changed that a sensor could see.
+void AddSamples(const World& w, const Object& o, const Mesh& other, int32_t label,
                 double spacing, const Eigen::AlignedBox3f& bounds, ChangeCloud* out) {
   Mesh m;
   AppendObjectMesh(w, o, 0, &m);
@@ -37,7 +37,7 @@ void AddSamples(const World& w, const Object& o, const World& other, int32_t lab
   for (const auto& p : samples) near.extend(p);
   const Eigen::Vector3f pad = Eigen::Vector3f::Constant(static_cast<float>(2 * spacing));
   near = Eigen::AlignedBox3f(near.min() - pad, near.max() + pad);
-  const core::PointIndex covered(SampleSurfaces(BuildMesh(other), spacing, near));
+  const core::PointIndex covered(SampleSurfaces(other, spacing, near));
   for (const auto& p : samples) {
     if (covered.AnyWithin(p, spacing)) continue;
     out->points.push_back(p);
@@ -111,16 +111,17 @@ core::StatusOr<World> ApplyChanges(const World& world, const std::vector<Change>
 ChangeCloud ChangedSurfaces(const World& before, const World& after, double spacing,
                             const Eigen::AlignedBox3f& bounds) {
   ChangeCloud out;
+  const Mesh before_mesh = BuildMesh(before), after_mesh = BuildMesh(after);
   for (const auto& o : after.objects) {
     const Object* old = FindObject(before, o.name);
     if (old == nullptr || !SameObject(*old, o)) {
-      AddSamples(after, o, before, kChangeAdded, spacing, bounds, &out);
+      AddSamples(after, o, before_mesh, kChangeAdded, spacing, bounds, &out);
     }
   }
   for (const auto& o : before.objects) {
     const Object* now = FindObject(after, o.name);
     if (now == nullptr || !SameObject(*now, o)) {
-      AddSamples(before, o, after, kChangeRemoved, spacing, bounds, &out);
+      AddSamples(before, o, after_mesh, kChangeRemoved, spacing, bounds, &out);
     }
   }
   return out;
