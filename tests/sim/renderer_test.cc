@@ -180,31 +180,34 @@ walls:
                          "parallel walls");
 }
 
+// A noise-free 160x120 view of the parallel walls from (x, y) at 1.3 m, facing -y.
+RenderedView ViewOfParallelWalls(const Renderer& r, double x, double y) {
+  DepthNoiseOptions exact;
+  exact.enabled = false;
+  return r.Render(DefaultThighCamera(160, 120), LookAlong(x, y, 1.3, -M_PI / 2), exact, 1);
+}
+
 TEST(Renderer, AWallDoesNotRepeatItsTile) {
   const auto r = MakeRenderer(ParallelWalls());
   const core::CameraCalibration cam = DefaultThighCamera(160, 120);
-  DepthNoiseOptions exact;
-  exact.enabled = false;
   // 0.95 m in front of the face at y = 0.05, then one tile (1.2 m) and two tiles further on.
-  const RenderedView here = r->Render(cam, LookAlong(2.0, 1.0, 1.3, -M_PI / 2), exact, 1);
+  const RenderedView here = ViewOfParallelWalls(*r, 2.0, 1.0);
   for (int k = 1; k <= 2; ++k) {
-    const RenderedView on = r->Render(cam, LookAlong(2.0 + 1.2 * k, 1.0, 1.3, -M_PI / 2), exact, 1);
+    const RenderedView on = ViewOfParallelWalls(*r, 2.0 + 1.2 * k, 1.0);
     int pixels = 0;
     const double d = WallDifference(here, on, 0.95f, &pixels);
     ASSERT_GT(pixels, cam.width * cam.height / 2);
     EXPECT_GT(d, 15.0) << k << " tiles along the wall look the same (perceptual aliasing)";
   }
-  const RenderedView again = r->Render(cam, LookAlong(2.0, 1.0, 1.3, -M_PI / 2), exact, 1);
+  const RenderedView again = ViewOfParallelWalls(*r, 2.0, 1.0);
   EXPECT_EQ(cv::norm(here.color, again.color, cv::NORM_INF), 0);
 }
 
 TEST(Renderer, ParallelWallsWithOneTextureLookDifferent) {
   const auto r = MakeRenderer(ParallelWalls());
   const core::CameraCalibration cam = DefaultThighCamera(160, 120);
-  DepthNoiseOptions exact;
-  exact.enabled = false;
-  const RenderedView first = r->Render(cam, LookAlong(2.0, 1.0, 1.3, -M_PI / 2), exact, 1);
-  const RenderedView second = r->Render(cam, LookAlong(2.0, 4.0, 1.3, -M_PI / 2), exact, 1);
+  const RenderedView first = ViewOfParallelWalls(*r, 2.0, 1.0);
+  const RenderedView second = ViewOfParallelWalls(*r, 2.0, 4.0);
   int pixels = 0;
   const double d = WallDifference(first, second, 0.95f, &pixels);
   ASSERT_GT(pixels, cam.width * cam.height / 2);
