@@ -1,6 +1,8 @@
 # exomap_core: the algorithms on plain data. Never gRPC, protobuf or SQLite.
 add_library(exomap_core STATIC
+  common/parallel.cc
   common/status.cc
+  store/cloud_blob.cc
   store/session_store.cc
 )
 target_link_libraries(exomap_core PUBLIC
@@ -17,3 +19,4 @@ add_subdirectory(merge)
 add_subdirectory(terrain)
 add_subdirectory(change)
 add_subdirectory(planning)
+add_subdirectory(pipeline)

@@ -38,3 +38,21 @@ upload_limits:
   max_image_height: 4096
   max_vertices: 100000       # pose-graph vertices per session
   max_cloud_points: 2000000  # points in one keyframe's submap
+
+# How many of the newest merged sessions a merge may still move (pose-graph optimisation).
+# Older sessions are settled: held where they are, and their part of the lifelong map is
+# folded once and kept, so a merge costs the same on walk 500 as on walk 5. Larger values
+# let later walks correct more of the past at a cost that grows with this number;
+# 0 keeps every session active (the cost then grows with the number of walks). Default 5.
+active_sessions: 5
+
+# Upper bound of the in-memory cache of session octrees (the active sessions' volumetric
+# maps at their current poses), least recently used evicted first. A miss reads the
+# session's stored submap. Besides this cache and blob_cache_bytes, the daemon holds the
+# head version's layers (lifelong octree, settled octree, elevation map, roadmap), whose
+# size follows the building, not the number of walks. Default 192 MiB.
+map_cache_bytes: 201326592
+
+# Keyframes whose features are extracted, or whose place candidates are registered, at
+# once during a merge. 0 uses every core. The merge's result does not depend on it.
+workers: 0

@@ -14,7 +14,6 @@ add_library(exomap_server STATIC
   handlers/watch_map_handler.cc
   handlers/elevation_map_handler.cc
   map_view.cc
-  map_layers.cc
   snapshot_loader.cc
   place_labels.cc
   handlers/session_handlers.cc

@@ -74,6 +74,10 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "plan_timeout_seconds") s = ReadScalar(v, key, &config->plan_timeout_seconds);
     else if (key == "log_level") s = ReadScalar(v, key, &config->log_level);
     else if (key == "upload_limits") s = ReadLimits(v, &config->upload_limits);
+    else if (key == "active_sessions") s = ReadScalar(v, key, &config->active_sessions);
+    else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
+    else if (key == "workers") s = ReadScalar(v, key, &config->workers);
+    else if (key == "benchmark_full_replay") s = ReadScalar(v, key, &config->benchmark_full_replay);
     else s = core::InvalidArgument("config " + path + ": unknown key '" + key + "'");
     if (!s.ok()) return core::InvalidArgument("config " + path + ": " + s.message());
   }
@@ -96,6 +100,13 @@ core::Status ValidateConfig(const ServerConfig& config) {
     return core::InvalidArgument("max_upload_bytes must be at least max_message_bytes");
   }
   if (config.blob_cache_bytes < 0) return core::InvalidArgument("blob_cache_bytes must be >= 0");
+  if (config.map_cache_bytes < 0) return core::InvalidArgument("map_cache_bytes must be >= 0");
+  if (config.workers < 0 || config.workers > 256) {
+    return core::InvalidArgument("workers must be 0 (every core) to 256");
+  }
+  if (config.active_sessions < 0) {
+    return core::InvalidArgument("active_sessions must be >= 0 (0: every session stays active)");
+  }
   if (config.shutdown_grace_seconds < 0) {
     return core::InvalidArgument("shutdown_grace_seconds must be >= 0");
   }

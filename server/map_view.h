@@ -16,6 +16,7 @@
 
 #include "core/merge/map_state.h"
 #include "core/terrain/elevation_map.h"
+#include "core/terrain/place_clusters.h"
 
 namespace octomap {
 class OcTree;
@@ -26,12 +27,7 @@ class Roadmap;
 
 namespace exomap::server {
 
-// A cluster of adjacent vertices sharing a place label (e.g. "office"), for goal_label.
-struct LabelledPlace {
-  std::string label;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of its vertices, map frame
-  std::vector<Eigen::Vector3d> vertex_positions;       // map frame
-};
+using core::terrain::LabelledPlace;
 
 // One committed map version, as queries see it. Every pointer may be null when the stage
 // has nothing yet (e.g. before the first merge).

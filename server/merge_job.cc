@@ -2,11 +2,14 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/snapshot_loader.h"
+
 namespace exomap::server {
 namespace {
 
 using core::SessionState;
 namespace merge = core::merge;
+namespace pipeline = core::pipeline;
 namespace recognition = core::recognition;
 
 MergeProgressEvent Event(const std::string& id, const std::string& stage, double fraction) {
@@ -18,6 +21,20 @@ MergeProgressEvent Event(const std::string& id, const std::string& stage, double
   return e;
 }
 
+// One line a merge: what the layer update did and how long each stage took.
+void LogLayerUpdate(int64_t version, const pipeline::LayerUpdateReport& r, int64_t cached_bytes) {
+  spdlog::info(
+      "map layers of version {}: {} removed / {} added voxels, {} sessions folded{}{}, "
+      "octree {:.2f} s, settle {:.2f} s, change {:.2f} s, terrain {:.2f} s, roadmap {:.2f} s ({}); "
+      "session octrees: {} cached, {} resampled, {} built from rays, cache {:.0f} MB",
+      version, r.removed_voxels, r.added_voxels, r.sessions_folded,
+      r.replayed ? " (active sessions moved: re-folded)" : "",
+      r.settled_rebuilt ? " (settled part folded again)" : "", r.seconds_octree, r.seconds_settle,
+      r.seconds_change, r.seconds_terrain, r.seconds_roadmap,
+      r.roadmap_repaired ? "repaired" : "built", r.octrees.cache_hits, r.octrees.resampled,
+      r.octrees.built, cached_bytes / 1e6);
+}
+
 bool MergeEnded(SessionState s) {
   return s == SessionState::kMerged || s == SessionState::kDisconnected ||
          s == SessionState::kRejected || s == SessionState::kRolledBack;
@@ -25,10 +42,10 @@ bool MergeEnded(SessionState s) {
 
 }  // namespace
 
-core::StatusOr<std::unique_ptr<MergeJob>> MergeJob::Create(core::SessionStore* store,
-                                                           core::MapStore* maps,
-                                                           const merge::MergeOptions& options) {
-  std::unique_ptr<MergeJob> job(new MergeJob(store, maps, options));
+core::StatusOr<std::unique_ptr<MergeJob>> MergeJob::Create(
+    core::SessionStore* store, core::MapStore* maps, const merge::MergeOptions& options,
+    const core::pipeline::MapLayerOptions& layer_options) {
+  std::unique_ptr<MergeJob> job(new MergeJob(store, maps, options, layer_options));
   EXOMAP_RETURN_IF_ERROR(job->ReloadHead());  // server/merge_job_admin.cc
   return job;
 }
@@ -60,11 +77,11 @@ void MergeJob::Reject(const std::string& session_id, const std::string& reason,
 }
 
 void MergeJob::ReloadLayers() {
-  core::StatusOr<MapLayers> loaded = LoadLayers(*maps_, *store_, head_, layers_.options());
+  core::StatusOr<pipeline::MapLayers> loaded = pipeline::LoadLayers(*maps_, *store_, head_, layers_.options());
   if (!loaded.ok()) {
     spdlog::error("cannot load the layers of map version {} ({}); the next merge rebuilds them",
                   head_.version, loaded.status().message());
-    MapLayers none;
+    pipeline::MapLayers none;
     none.version = head_.version;
     layers_.Reset(std::move(none));
     return;
@@ -125,8 +142,8 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
   result->state.version = *next_version;
 
   publish("change", 0);
-  LayerUpdateReport layer_report;
-  core::StatusOr<MapLayers> layers =
+  pipeline::LayerUpdateReport layer_report;
+  core::StatusOr<pipeline::MapLayers> layers =
       layers_.Compute(*store_, head_, result->state, session_id, &layer_report);
   if (!layers.ok()) {
     return Reject(session_id, "cannot update the map's octree and terrain: " + layers.status().message(), board);
@@ -135,7 +152,7 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
 
   publish("commit", 0);
   core::Status committed = maps_->CommitVersion(result->state, session_id, result->session_state,
-                                                result->session_reason, LayerBlobs(*layers));
+                                                result->session_reason, pipeline::LayerBlobs(*layers));
   if (!committed.ok()) return Reject(session_id, "cannot commit: " + committed.message(), board);
   for (const std::string& linked : result->linked_sessions) {
     core::Status s = store_->SetSessionState(linked, SessionState::kMerged, "");
@@ -147,14 +164,7 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
   head_ = result->state;
   layers_.Accept(std::move(layers).value());
   PublishHead("merged", session_id, layer_report.changed_regions);
-  spdlog::info(
-      "map layers of version {}: {} removed / {} added voxels{}, octree {:.2f} s, change "
-      "{:.2f} s, terrain {:.2f} s, roadmap {:.2f} s ({})",
-      head_.version, layer_report.removed_voxels, layer_report.added_voxels,
-      layer_report.replayed ? " (earlier sessions moved: lifelong map re-folded)" : "",
-      layer_report.seconds_octree, layer_report.seconds_change, layer_report.seconds_terrain,
-      layer_report.seconds_roadmap, layer_report.roadmap_repaired ? "repaired" : "built");
-
+  LogLayerUpdate(head_.version, layer_report, layers_.cached_bytes());
   spdlog::info(
       "session {} {} into map version {}: {} keyframes, {} candidates, {}/{} registrations "
       "accepted, {} inter-session edges, optimisation {:.3f} s, total {:.2f} s",

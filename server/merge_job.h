@@ -11,7 +11,7 @@
 #include "core/merge/map_merger.h"
 #include "core/store/map_store.h"
 #include "core/store/session_store.h"
-#include "server/map_layers.h"
+#include "core/pipeline/map_layers.h"
 #include "server/map_view.h"
 #include "server/merge_queue.h"
 
@@ -31,9 +31,9 @@ class MergeJob {
   // Loads the head map state and the stored vocabulary, and re-indexes every merged
   // keyframe from its stored BoW blob. Fails when the store is inconsistent (a map without
   // a vocabulary, a merged keyframe without BoW).
-  static core::StatusOr<std::unique_ptr<MergeJob>> Create(core::SessionStore* store,
-                                                          core::MapStore* maps,
-                                                          const core::merge::MergeOptions& options);
+  static core::StatusOr<std::unique_ptr<MergeJob>> Create(
+      core::SessionStore* store, core::MapStore* maps, const core::merge::MergeOptions& options,
+      const core::pipeline::MapLayerOptions& layer_options = {});
 
   // Merges one stored session and records the outcome in the store: a new map version and
   // state merged or disconnected, or state rejected with the reason. Sessions whose merge
@@ -65,8 +65,9 @@ class MergeJob {
   const core::MapState& head() const { return head_; }
 
  private:
-  MergeJob(core::SessionStore* store, core::MapStore* maps, core::merge::MergeOptions options)
-      : store_(store), maps_(maps), options_(std::move(options)) {}
+  MergeJob(core::SessionStore* store, core::MapStore* maps, core::merge::MergeOptions options,
+           core::pipeline::MapLayerOptions layer_options)
+      : store_(store), maps_(maps), options_(std::move(options)), layers_(std::move(layer_options)) {}
 
   // Makes sure a vocabulary exists, training one from this session's ORB features if not.
   core::Status EnsureVocabulary(const std::string& session_id);
@@ -82,7 +83,7 @@ class MergeJob {
   core::MapState head_;
   core::merge::MapMerger merger_;
   bool has_vocabulary_ = false;
-  MapLayerBuilder layers_;
+  core::pipeline::MapLayerBuilder layers_;
   MapView* map_view_ = nullptr;
 };
 

@@ -27,6 +27,23 @@ core::Status EnsureParentDirectory(const std::string& path) {
   return core::Status::Ok();
 }
 
+// The merge and layer options the config sets; the rest are the stages' defaults.
+std::pair<core::merge::MergeOptions, core::pipeline::MapLayerOptions> PipelineOptions(
+    const ServerConfig& config) {
+  core::merge::MergeOptions merge;
+  merge.active_sessions = config.active_sessions;
+  merge.workers = config.workers;
+  merge.features.workers = config.workers;
+  core::pipeline::MapLayerOptions layers;
+  layers.active_sessions = config.active_sessions;
+  layers.session_maps.cache_bytes = config.map_cache_bytes;
+  layers.full_replay = config.benchmark_full_replay;
+  if (config.benchmark_full_replay) {
+    spdlog::warn("benchmark_full_replay: every merge that moves a session re-folds the whole map");
+  }
+  return {merge, layers};
+}
+
 }  // namespace
 
 ExomapServer::ExomapServer() = default;
@@ -67,8 +84,9 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->map_view_ = std::make_unique<MapView>();
   server->ctx_.map_view = server->map_view_.get();
 
+  const auto [merge_options, layer_options] = PipelineOptions(config);
   core::StatusOr<std::unique_ptr<MergeJob>> job =
-      MergeJob::Create(server->store_.get(), server->store_.get(), core::merge::MergeOptions());
+      MergeJob::Create(server->store_.get(), server->store_.get(), merge_options, layer_options);
   if (!job.ok()) return core::Status(job.status().code(), "cannot load the map: " + job.status().message());
   server->merge_job_ = std::move(job).value();
   MergeJob* merge_job = server->merge_job_.get();

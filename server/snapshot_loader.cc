@@ -1,15 +1,25 @@
 #include "server/snapshot_loader.h"
 
-#include "server/map_layers.h"
-
 namespace exomap::server {
 
 core::StatusOr<std::shared_ptr<const MapSnapshot>> LoadSnapshot(core::MapStore& maps,
                                                                 core::SessionStore& store,
                                                                 const core::MapState& state) {
-  core::StatusOr<MapLayers> layers = LoadLayers(maps, store, state, MapLayerOptions());
+  auto layers = core::pipeline::LoadLayers(maps, store, state, core::pipeline::MapLayerOptions());
   if (!layers.ok()) return layers.status();
   return MakeSnapshot(state, *layers);
+}
+
+std::shared_ptr<const MapSnapshot> MakeSnapshot(const core::MapState& state,
+                                                const core::pipeline::MapLayers& layers) {
+  auto snapshot = std::make_shared<MapSnapshot>();
+  snapshot->version = state.version;
+  snapshot->state = state;
+  snapshot->lifelong = layers.lifelong;
+  snapshot->elevation = layers.elevation;
+  snapshot->roadmap = layers.roadmap;
+  snapshot->places = layers.places;
+  return snapshot;
 }
 
 }  // namespace exomap::server

@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "core/pipeline/map_layers.h"
 #include "core/store/map_store.h"
 #include "core/store/session_store.h"
 #include "server/map_view.h"
@@ -16,5 +17,9 @@ namespace exomap::server {
 core::StatusOr<std::shared_ptr<const MapSnapshot>> LoadSnapshot(core::MapStore& maps,
                                                                 core::SessionStore& store,
                                                                 const core::MapState& state);
+
+// The snapshot queries use for `state` with its `layers`.
+std::shared_ptr<const MapSnapshot> MakeSnapshot(const core::MapState& state,
+                                                const core::pipeline::MapLayers& layers);
 
 }  // namespace exomap::server

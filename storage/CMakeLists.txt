@@ -11,6 +11,7 @@ add_library(exomap_storage STATIC
   session_rows.cc
   sqlite_db.cc
   sqlite_store.cc
+  submap_rows.cc
   version_blob_rows.cc
   version_history.cc
 )

@@ -1,12 +1,10 @@
 #pragma once
-// How blob bytes are encoded in the store: SHA-256 checksums, zlib compression, and the
-// float32 xyz layout of a point-cloud blob.
+// How blob bytes are encoded in the store: SHA-256 checksums and zlib compression. (The
+// float32 xyz layout of a point-cloud blob is core's: core/store/cloud_blob.h.)
 
-#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <string_view>
-#include <vector>
 
 #include "core/common/status.h"
 
@@ -27,12 +25,5 @@ core::StatusOr<std::string> ZlibUncompress(std::string_view compressed, int64_t 
 core::StatusOr<std::string> DecodeStoredBlob(const std::string& what, const std::string& codec,
                                              int64_t size, const std::string& sha256,
                                              std::string stored);
-
-// Returns a cloud as consecutive little-endian float32 x, y, z (12 bytes a point): the bytes
-// GetBlob returns for BlobKind::kCloud.
-std::string EncodeCloudBlob(const std::vector<Eigen::Vector3f>& cloud);
-
-// Parses bytes made by EncodeCloudBlob; kInvalidArgument when the size is not 12 * n.
-core::StatusOr<std::vector<Eigen::Vector3f>> DecodeCloudBlob(std::string_view bytes);
 
 }  // namespace exomap::storage

@@ -186,7 +186,21 @@ CREATE TABLE version_blobs (
 );
 )sql";
 
-constexpr const char* kMigrations[] = {kMigration1, kMigration2, kMigration3, kMigration4};
+// Migration 5: each session's volumetric submap (its octree and the poses it was built at,
+// core/change/submap_placement.h), zlib-compressed with the size and SHA-256 of the original
+// bytes; one row a session, deleted with it.
+constexpr const char* kMigration5 = R"sql(
+CREATE TABLE session_submaps (
+  session_id TEXT PRIMARY KEY NOT NULL REFERENCES sessions(id) ON DELETE CASCADE,
+  codec TEXT NOT NULL CHECK (codec IN ('raw', 'zlib')),
+  size INTEGER NOT NULL,
+  sha256 TEXT NOT NULL,
+  data BLOB NOT NULL
+);
+)sql";
+
+constexpr const char* kMigrations[] = {kMigration1, kMigration2, kMigration3, kMigration4,
+                                       kMigration5};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kLatestSchemaVersion);
 
 int64_t NowMs() {

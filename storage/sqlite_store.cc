@@ -8,6 +8,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/store/cloud_blob.h"
 #include "storage/blob_cache.h"
 #include "storage/blob_codec.h"
 #include "storage/blob_rows.h"
@@ -15,6 +16,7 @@
 #include "storage/map_rows.h"
 #include "storage/migrations.h"
 #include "storage/session_rows.h"
+#include "storage/submap_rows.h"
 #include "storage/sqlite_db.h"
 #include "storage/version_blob_rows.h"
 #include "storage/version_history.h"
@@ -132,6 +134,13 @@ class SqliteStoreImpl : public SqliteStore {
                                                        int64_t vertex_id, BlobKind kind) override;
   Status PutBlob(const std::string& session_id, int64_t vertex_id, BlobKind kind,
                  const std::string& bytes) override;
+  Status PutSubmap(const std::string& session_id, const std::string& bytes) override {
+    std::lock_guard<std::mutex> lock(write_mutex_);
+    return UpsertSubmap(&writer_, session_id, bytes);
+  }
+  StatusOr<std::string> GetSubmap(const std::string& session_id) override {
+    return WithReader([&](Db* db) { return ReadSubmap(db, session_id); });
+  }
   StatusOr<core::MapState> LoadHead() override;
   StatusOr<core::MapState> LoadVersion(int64_t version) override {
     return WithReader([&](Db* db) -> StatusOr<core::MapState> {
@@ -204,7 +213,7 @@ StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSession(const core::Session
   std::vector<EncodedBlob> blobs;
   int64_t blob_bytes = 0;
   for (const core::Keyframe& k : session.keyframes) {
-    const std::string cloud = EncodeCloudBlob(k.cloud);  // compressed copy kept, not this
+    const std::string cloud = core::EncodeCloudBlob(k.cloud);  // compressed copy kept, not this
     const std::pair<BlobKind, std::string_view> parts[] = {{BlobKind::kColor, k.color_png},
                                                            {BlobKind::kDepth, k.depth_png},
                                                            {BlobKind::kRight, k.right_png},

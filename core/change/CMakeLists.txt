@@ -4,4 +4,5 @@ target_sources(exomap_core PRIVATE
   octree_voxels.cc
   session_motion.cc
   body_carving.cc
+  submap_placement.cc
 )

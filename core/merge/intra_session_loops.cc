@@ -3,7 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <mutex>
+#include <optional>
 
+#include "core/common/parallel.h"
 #include "core/merge/merge_candidates.h"
 
 namespace exomap::core::merge {
@@ -66,9 +69,9 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
   const std::map<int64_t, double> path = PathLengths(session);
   std::map<int64_t, Pose> poses;
   for (const Vertex& v : session.vertices) poses[v.id] = v.T_m_b;
-  RegistrationTally tally;
+  // Proposals first, in keyframe order (the index grows as keyframes are visited)...
+  std::vector<std::vector<CandidateRef>> proposals(pending.size());
   for (size_t i = 0; i < pending.size(); ++i) {
-    if (progress) progress("loops", static_cast<double>(i) / pending.size());
     const PendingKeyframe& kf = pending[i];
     auto t = Clock::now();
     auto results = own.Query(kf.bow, o.top_k,
@@ -78,27 +81,42 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
     if (!results.ok()) return results.status();
     EXOMAP_RETURN_IF_ERROR(own.Add(0, kf.vertex_id, kf.timestamp, kf.bow));
     diagnostics->seconds.loop_recognition += SecondsSince(t);
-    std::vector<CandidateRef> candidates;
     for (const recognition::QueryResult& r : *results) {
-      if (r.score >= o.min_bow_score) candidates.push_back({&session, r.vertex_id});
+      if (r.score >= o.min_bow_score) proposals[i].push_back({&session, r.vertex_id});
     }
-    diagnostics->loop_candidates_queried += static_cast<int>(candidates.size());
-    if (candidates.empty()) continue;
-    t = Clock::now();
-    auto edge = RegisterBestCandidate(store, session, kf.vertex_id, candidates, options, &tally);
-    diagnostics->seconds.loop_registration += SecondsSince(t);
-    if (!edge.ok()) return edge.status();
-    if (!*edge) continue;
-    if (AgreesWithOdometry(**edge, poses, path, o)) {
-      loops.push_back(std::move(**edge));
+    diagnostics->loop_candidates_queried += static_cast<int>(proposals[i].size());
+  }
+  // ...then their registrations, on the merge's workers, each into its own slot.
+  std::vector<std::optional<InterSessionEdge>> registered(pending.size());
+  std::vector<RegistrationTally> tallies(pending.size());
+  std::mutex progress_mutex;
+  size_t done = 0;
+  const auto t = Clock::now();
+  EXOMAP_RETURN_IF_ERROR(ParallelFor(pending.size(), options.workers, [&](size_t i) {
+    Status status = Status::Ok();
+    if (!proposals[i].empty()) {
+      auto edge = RegisterBestCandidate(store, session, pending[i].vertex_id, proposals[i],
+                                        options, &tallies[i]);
+      if (edge.ok()) registered[i] = std::move(*edge);
+      status = edge.status();
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (progress) progress("loops", static_cast<double>(done++) / pending.size());
+    return status;
+  }));
+  diagnostics->seconds.loop_registration += SecondsSince(t);
+  for (size_t i = 0; i < pending.size(); ++i) {
+    diagnostics->loop_registrations_attempted += tallies[i].attempted;
+    diagnostics->loop_registrations_accepted += tallies[i].accepted;
+    for (const auto& [name, count] : tallies[i].failures) {
+      diagnostics->loop_registration_failures[name] += count;
+    }
+    if (!registered[i]) continue;
+    if (AgreesWithOdometry(*registered[i], poses, path, o)) {
+      loops.push_back(std::move(*registered[i]));
     } else {
       ++diagnostics->loops_inconsistent;
     }
-  }
-  diagnostics->loop_registrations_attempted += tally.attempted;
-  diagnostics->loop_registrations_accepted += tally.accepted;
-  for (const auto& [name, count] : tally.failures) {
-    diagnostics->loop_registration_failures[name] += count;
   }
   diagnostics->loop_edges_added = static_cast<int>(loops.size());
   if (progress) progress("loops", 1.0);

@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <exception>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/common/parallel.h"
 #include "core/recognition/bow_vector.h"
 
 namespace exomap::core::merge {
@@ -92,6 +94,21 @@ Status ProcessKeyframe(SessionStore& store, const std::string& id, int64_t v,
   return Status::Ok();
 }
 
+FeatureStats Sum(const std::vector<FeatureStats>& parts) {
+  FeatureStats sum;
+  for (const FeatureStats& s : parts) {
+    ++sum.keyframes;
+    sum.without_color += s.without_color;
+    sum.orb_computed += s.orb_computed;
+    sum.orb_present += s.orb_present;
+    sum.sift_computed += s.sift_computed;
+    sum.sift_present += s.sift_present;
+    sum.bow_computed += s.bow_computed;
+    sum.bow_present += s.bow_present;
+  }
+  return sum;
+}
+
 }  // namespace
 
 StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::string& session_id,
@@ -105,14 +122,19 @@ StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::s
   if (vocabulary && vocabulary->empty()) return InvalidArgument("the vocabulary has no words");
   auto header = store.GetSessionHeader(session_id);
   if (!header.ok()) return header.status();
-  FeatureStats stats;
   const size_t n = header->vertices.size();
-  for (size_t i = 0; i < n; ++i) {
-    EXOMAP_RETURN_IF_ERROR(
-        ProcessKeyframe(store, session_id, header->vertices[i].id, vocabulary, options, &stats));
-    ++stats.keyframes;
-    if (progress) progress("features", static_cast<double>(i + 1) / n);
-  }
+  std::vector<FeatureStats> per_keyframe(n);
+  std::mutex progress_mutex;
+  size_t done = 0;
+  EXOMAP_RETURN_IF_ERROR(ParallelFor(n, options.workers, [&](size_t i) {
+    Status status = ProcessKeyframe(store, session_id, header->vertices[i].id, vocabulary,
+                                    options, &per_keyframe[i]);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    ++done;
+    if (progress) progress("features", static_cast<double>(done) / n);
+    return status;
+  }));
+  FeatureStats stats = Sum(per_keyframe);
   stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return stats;
 }

@@ -23,6 +23,8 @@ using ProgressCallback = std::function<void(const std::string& stage, double fra
 struct FeatureOptions {
   recognition::OrbOptions orb;
   registration::SiftOptions sift;
+  // Keyframes processed at once (0: one per core). The features do not depend on it.
+  int workers = 0;
 };
 
 // What ComputeKeyframeFeatures did.
@@ -37,7 +39,8 @@ struct FeatureStats {
 
 // For each vertex of the session: stores kOrbFeatures and kSiftFeatures from the colour
 // blob and, when `vocabulary` is given, kBowVector. Blobs already stored are kept as they
-// are (idempotent); images are loaded one keyframe at a time. Errors name the vertex.
+// are (idempotent); each worker loads one keyframe's images at a time. Errors name the vertex
+// (the first failing vertex in id order, however many workers).
 StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::string& session_id,
                                                const recognition::Vocabulary* vocabulary,
                                                const FeatureOptions& options = {},

@@ -83,6 +83,14 @@ struct MergeOptions {
   EdgeConsistencyOptions consistency;  // applies to registered edges, not extra_edges
   PoseGraphOptions pose_graph;
   DisplacementLimits displacement;  // how far earlier sessions may move in one merge
+  // Only the newest `active_sessions` sessions of the map frame (and parts not yet linked to
+  // it) move in a merge's optimisation; older ones are held where they are, as RTAB-Map's
+  // working memory does. This bounds what a merge re-optimises and, above all, which
+  // sessions' volumetric maps it moves (core/pipeline/map_layers.h), so the cost of a merge
+  // stays flat as walks accumulate. 0 optimises every session (the paper's full graph).
+  int active_sessions = 0;
+  // Query keyframes registered at once (0: one per core). The edges do not depend on it.
+  int workers = 0;
   // Constraints added to this merge as if registration had found them (manual constraints,
   // tests); to_session must be the merged session, from_session a merged one.
   std::vector<InterSessionEdge> extra_edges;

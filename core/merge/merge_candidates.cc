@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/common/parallel.h"
 #include "core/registration/stereo_depth.h"
 
 namespace exomap::core::merge {
@@ -136,41 +138,72 @@ StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
   return std::optional<InterSessionEdge>(std::move(edge));
 }
 
+namespace {
+
+// What registering one query keyframe found, kept per keyframe so that workers never share.
+struct KeyframeRegistration {
+  std::optional<InterSessionEdge> edge;
+  RegistrationTally tally;
+  int candidates_queried = 0;
+  double seconds_recognition = 0;
+};
+
+Status RegisterKeyframe(SessionStore& store, const SessionHeader& query, const PendingKeyframe& kf,
+                        const recognition::KeyframeDatabase& database,
+                        const recognition::QueryFilter& filter,
+                        const std::vector<std::string>& db_sessions,
+                        const std::map<std::string, SessionHeader>& headers,
+                        const MergeOptions& options, KeyframeRegistration* out) {
+  const auto query_start = std::chrono::steady_clock::now();
+  auto results = database.Query(kf.bow, options.top_k, filter);
+  out->seconds_recognition =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - query_start).count();
+  if (!results.ok()) return results.status();
+  std::vector<CandidateRef> candidates;
+  for (const recognition::QueryResult& r : *results) {
+    if (r.score < options.min_bow_score || r.session_index >= db_sessions.size()) continue;
+    ++out->candidates_queried;
+    const auto header = headers.find(db_sessions[r.session_index]);
+    if (header == headers.end()) {
+      return Internal("no header loaded for indexed session " + db_sessions[r.session_index]);
+    }
+    candidates.push_back({&header->second, r.vertex_id});
+  }
+  if (candidates.empty()) return Status::Ok();
+  auto edge = RegisterBestCandidate(store, query, kf.vertex_id, candidates, options, &out->tally);
+  if (!edge.ok()) return edge.status();
+  out->edge = std::move(*edge);
+  return Status::Ok();
+}
+
+}  // namespace
+
 StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
     SessionStore& store, const SessionHeader& query, const std::vector<PendingKeyframe>& pending,
     const recognition::KeyframeDatabase& database, const std::vector<std::string>& db_sessions,
     const std::map<std::string, SessionHeader>& headers, const MergeOptions& options,
     MergeDiagnostics* diagnostics, const ProgressCallback& progress) {
-  std::vector<InterSessionEdge> edges;
-  RegistrationTally tally;
   const auto filter = recognition::QueryFilter::InterSession(
       static_cast<uint32_t>(db_sessions.size()), /*earlier_only=*/true);
-  for (size_t i = 0; i < pending.size(); ++i) {
-    if (progress) progress("registration", static_cast<double>(i) / pending.size());
-    const PendingKeyframe& kf = pending[i];
-    const auto query_start = std::chrono::steady_clock::now();
-    auto results = database.Query(kf.bow, options.top_k, filter);
-    diagnostics->seconds.recognition +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - query_start).count();
-    if (!results.ok()) return results.status();
-    std::vector<CandidateRef> candidates;
-    for (const recognition::QueryResult& r : *results) {
-      if (r.score < options.min_bow_score || r.session_index >= db_sessions.size()) continue;
-      ++diagnostics->candidates_queried;
-      const auto header = headers.find(db_sessions[r.session_index]);
-      if (header == headers.end()) {
-        return Internal("no header loaded for indexed session " + db_sessions[r.session_index]);
-      }
-      candidates.push_back({&header->second, r.vertex_id});
-    }
-    if (candidates.empty()) continue;
-    auto edge = RegisterBestCandidate(store, query, kf.vertex_id, candidates, options, &tally);
-    if (!edge.ok()) return edge.status();
-    if (*edge) edges.push_back(std::move(**edge));
+  std::vector<KeyframeRegistration> found(pending.size());
+  std::mutex progress_mutex;
+  size_t done = 0;
+  EXOMAP_RETURN_IF_ERROR(ParallelFor(pending.size(), options.workers, [&](size_t i) {
+    Status status = RegisterKeyframe(store, query, pending[i], database, filter, db_sessions,
+                                     headers, options, &found[i]);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (progress) progress("registration", static_cast<double>(done++) / pending.size());
+    return status;
+  }));
+  std::vector<InterSessionEdge> edges;
+  for (KeyframeRegistration& k : found) {
+    diagnostics->seconds.recognition += k.seconds_recognition;
+    diagnostics->candidates_queried += k.candidates_queried;
+    diagnostics->registrations_attempted += k.tally.attempted;
+    diagnostics->registrations_accepted += k.tally.accepted;
+    for (const auto& [name, count] : k.tally.failures) diagnostics->registration_failures[name] += count;
+    if (k.edge) edges.push_back(std::move(*k.edge));
   }
-  diagnostics->registrations_attempted += tally.attempted;
-  diagnostics->registrations_accepted += tally.accepted;
-  for (const auto& [name, count] : tally.failures) diagnostics->registration_failures[name] += count;
   if (progress) progress("registration", 1.0);
   return edges;
 }

@@ -66,6 +66,24 @@ std::map<int, const InterSessionEdge*> ConsensusEdgePerPart(
   return best;
 }
 
+// Holds constant every map-frame session of `previous` but the newest `active` ones
+// (MergeOptions::active_sessions; 0 holds none). Sessions are indexed as in `sessions`.
+Status HoldOldSessions(const std::vector<std::string>& sessions, const MapState& previous,
+                       int active, PoseGraph* graph) {
+  if (active <= 0) return Status::Ok();
+  std::vector<int> map_frame;
+  for (size_t i = 0; i < previous.sessions.size(); ++i) {
+    if (!previous.disconnected.count(previous.sessions[i])) map_frame.push_back(static_cast<int>(i));
+  }
+  for (size_t k = 0; k + active < map_frame.size(); ++k) {
+    if (sessions[map_frame[k]] != previous.sessions[map_frame[k]]) {
+      return InvalidArgument("the merge's sessions are not the previous map's in merge order");
+    }
+    EXOMAP_RETURN_IF_ERROR(graph->SetSessionConstant(map_frame[k]));
+  }
+  return Status::Ok();
+}
+
 }  // namespace
 
 StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessions,
@@ -153,6 +171,7 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
   auto connectivity = FindConnectedSessions(n, SessionLinks(links), 0);
   if (!connectivity.ok()) return connectivity.status();
   EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, /*whole_session=*/true, &graph));
+  EXOMAP_RETURN_IF_ERROR(HoldOldSessions(sessions, previous, options.active_sessions, &graph));
 
   GraphOutcome outcome;
   outcome.disconnected = connectivity->disconnected;

@@ -22,6 +22,10 @@ inline constexpr char kRemovedOctreeBlob[] = "removed_octree";    // this merge'
 inline constexpr char kAddedOctreeBlob[] = "added_octree";        // this merge's O_a (.ot)
 inline constexpr char kElevationBlob[] = "elevation_map";         // terrain::SerializeElevationMap
 inline constexpr char kRoadmapBlob[] = "roadmap";                 // planning::Roadmap::Serialize
+// The lifelong map folded over the sessions no merge moves any more, and which they are
+// (core/pipeline/map_layers.h).
+inline constexpr char kSettledOctreeBlob[] = "settled_octree";     // OctoMap .ot, log-odds kept
+inline constexpr char kSettledSessionsBlob[] = "settled_sessions"; // digest line, then one id a line
 
 // One committed map version, without its poses.
 struct MapVersionInfo {

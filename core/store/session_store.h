@@ -85,6 +85,14 @@ class SessionStore {
   // Stores or replaces a derived blob (features, BoW vector) of a keyframe.
   virtual Status PutBlob(const std::string& session_id, int64_t vertex_id, BlobKind kind,
                          const std::string& bytes) = 0;
+
+  // Stores or replaces a session's volumetric submap (core/pipeline/session_submap.h
+  // encodes it). kNotFound when the session is not stored.
+  virtual Status PutSubmap(const std::string& session_id, const std::string& bytes) = 0;
+
+  // A session's submap bytes as PutSubmap stored them; kNotFound when it has none,
+  // kDataLoss when the stored bytes are damaged.
+  virtual StatusOr<std::string> GetSubmap(const std::string& session_id) = 0;
 };
 
 }  // namespace exomap::core

@@ -20,6 +20,13 @@ struct PlaceCluster {
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // mean vertex position
 };
 
+// A labelled cluster as queries use it (goal_label): where its vertices are.
+struct LabelledPlace {
+  std::string label;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of its vertices, map frame
+  std::vector<Eigen::Vector3d> vertex_positions;       // map frame
+};
+
 // Groups the vertices of `state.poses` by label (a vertex missing from `labels` counts as
 // unlabelled, "") and, within a label, links vertices closer than
 // options.cluster_link_distance; every connected group is one cluster. A cluster's bounds

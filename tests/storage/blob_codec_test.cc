@@ -7,6 +7,7 @@
 
 #include <limits>
 
+#include "core/store/cloud_blob.h"
 #include "tests/storage/store_test_util.h"
 
 namespace exomap::storage {
@@ -15,13 +16,13 @@ namespace {
 TEST(BlobCodecTest, CloudRoundTripIsExact) {
   const std::vector<Eigen::Vector3f> cloud = {
       {0.f, -0.f, 1.f}, {1e-30f, 3.4e38f, -2.5f}, {std::numeric_limits<float>::min(), 7, 8}};
-  const std::string bytes = EncodeCloudBlob(cloud);
+  const std::string bytes = core::EncodeCloudBlob(cloud);
   EXPECT_EQ(bytes.size(), 36u);
-  auto decoded = DecodeCloudBlob(bytes);
+  auto decoded = core::DecodeCloudBlob(bytes);
   ASSERT_TRUE(decoded.ok());
   EXPECT_EQ(*decoded, cloud);
   EXPECT_EQ(bytes.substr(8, 4), std::string("\x00\x00\x80\x3f", 4)) << "little-endian 1.0f";
-  EXPECT_EQ(DecodeCloudBlob(bytes.substr(0, 35)).status().code(),
+  EXPECT_EQ(core::DecodeCloudBlob(bytes.substr(0, 35)).status().code(),
             core::StatusCode::kInvalidArgument);
 }
 

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/store/cloud_blob.h"
 #include "storage/blob_codec.h"
 #include "storage/migrations.h"
 #include "storage/session_digest.h"
@@ -68,7 +69,7 @@ TEST(SqliteStoreTest, RoundTripKeepsHeaderAndEveryBlobByteForByte) {
     EXPECT_EQ(BlobOrEmpty(store.get(), s.header.id, k.vertex_id, BlobKind::kColor), k.color_png);
     EXPECT_EQ(BlobOrEmpty(store.get(), s.header.id, k.vertex_id, BlobKind::kDepth), k.depth_png);
     auto cloud =
-        DecodeCloudBlob(BlobOrEmpty(store.get(), s.header.id, k.vertex_id, BlobKind::kCloud));
+        core::DecodeCloudBlob(BlobOrEmpty(store.get(), s.header.id, k.vertex_id, BlobKind::kCloud));
     ASSERT_TRUE(cloud.ok());
     EXPECT_EQ(*cloud, k.cloud);
     auto right = store->GetBlob(s.header.id, k.vertex_id, BlobKind::kRight);
@@ -385,6 +386,29 @@ TEST(SqliteStoreTest, DerivedBlobsAreStoredReplacedAndCounted) {
   EXPECT_EQ(store->PutBlob("nope", 103, BlobKind::kBowVector, "x").code(), StatusCode::kNotFound);
   EXPECT_EQ(store->PutBlob(s.header.id, 103, BlobKind::kCloud, std::string(13, 'x')).code(),
             StatusCode::kInvalidArgument);
+}
+
+TEST(SqliteStoreTest, SubmapsAreReplacedKeptAcrossReopenAndDeletedWithTheirSession) {
+  TempDir dir;
+  const auto db = dir.File("store.db");
+  const std::string bytes = testing::RandomBytes(50000, 5) + std::string(200000, 'z');
+  {
+    auto store = OpenOrDie(db);
+    ASSERT_NE(store, nullptr);
+    PutOrDie(store.get(), MakeSession(SessionId(1), 3, 100, 10, 1));
+    EXPECT_EQ(store->GetSubmap(SessionId(1)).status().code(), core::StatusCode::kNotFound);
+    ASSERT_TRUE(store->PutSubmap(SessionId(1), "first").ok());
+    ASSERT_TRUE(store->PutSubmap(SessionId(1), bytes).ok()) << "a rebuilt submap replaces it";
+    EXPECT_EQ(store->PutSubmap(SessionId(2), bytes).code(), core::StatusCode::kNotFound);
+  }
+  EXPECT_LT(RawQueryInt(db, "SELECT length(data) FROM session_submaps"), 100000) << "compressed";
+  auto store = OpenOrDie(db);
+  ASSERT_NE(store, nullptr);
+  auto read = store->GetSubmap(SessionId(1));
+  ASSERT_TRUE(read.ok()) << read.status().ToString();
+  EXPECT_EQ(*read, bytes);
+  ASSERT_TRUE(store->DeleteSession(SessionId(1)).ok());
+  EXPECT_EQ(RawQueryInt(db, "SELECT count(*) FROM session_submaps"), 0);
 }
 
 TEST(SqliteStoreTest, OpenRefusesForeignDatabasesAndBadPaths) {

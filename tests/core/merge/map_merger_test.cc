@@ -344,6 +344,22 @@ TEST_F(MergeTest, LaterSessionThatBridgesADisconnectedOneLinksIt) {
   EXPECT_LT(pl.rotation.angularDistance(pm.rotation), 0.02);
 }
 
+TEST_F(MergeTest, WorkersDoNotChangeTheMerge) {
+  MapMerger merger;  // holds session 1 only, so session 2 can be merged again
+  ASSERT_TRUE(merger.Rebuild(store(), *state1_, *vocabulary_).ok());
+  MergeOptions one, three;
+  one.workers = one.features.workers = 1;
+  three.workers = three.features.workers = 3;
+  auto a = merger.Merge(store(), *state1_, s2_->session.header.id, one);
+  auto b = merger.Merge(store(), *state1_, s2_->session.header.id, three);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->state, b->state) << "the same edges and the same optimised poses";
+  EXPECT_EQ(a->diagnostics.candidates_queried, b->diagnostics.candidates_queried);
+  EXPECT_EQ(a->diagnostics.registrations_accepted, b->diagnostics.registrations_accepted);
+  EXPECT_EQ(a->diagnostics.registration_failures, b->diagnostics.registration_failures);
+  EXPECT_GT(a->diagnostics.edges_added, 0);
+}
+
 TEST_F(MergeTest, MergeRefusesAStateTheIndexDoesNotHold) {
   ASSERT_TRUE(result2_->accepted);
   auto r = merger_->Merge(store(), *state1_, s2_->session.header.id);

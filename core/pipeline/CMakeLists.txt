@@ -1,0 +1,7 @@
+target_sources(exomap_core PRIVATE
+  layer_blobs.cc
+  layer_parts.cc
+  map_layers.cc
+  session_maps.cc
+  session_submap.cc
+)

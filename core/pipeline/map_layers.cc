@@ -1,0 +1,186 @@
+#include "core/pipeline/map_layers.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "core/pipeline/layer_parts.h"
+
+namespace exomap::core::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// The map-frame sessions, other than the merged one, whose place in the fold changed: moved
+// beyond the tolerance, or linked to the map by this merge.
+std::vector<std::string> MovedSessions(const MapState& head, const MapState& next,
+                                       const std::string& merged,
+                                       const change::MoveTolerance& tolerance) {
+  std::vector<std::string> moved;
+  for (const std::string& id : change::SessionsMoved(head, next, tolerance)) {
+    if (InMapFrame(next, id)) moved.push_back(id);
+  }
+  for (const std::string& id : next.sessions) {
+    if (id != merged && InMapFrame(next, id) && !InMapFrame(head, id)) moved.push_back(id);
+  }
+  return moved;
+}
+
+// Whether `before` (a settled layer's sessions) is where the settled sessions of `next`
+// begin, at the same poses: then the layer only needs the rest folded in.
+bool LeadsUp(const SettledSessions& before, bool has_layer, const MapState& next,
+             const std::vector<std::string>& settled_ids) {
+  if (!before.ids.empty() && !has_layer) return false;
+  if (before.ids.size() > settled_ids.size()) return false;
+  if (!std::equal(before.ids.begin(), before.ids.end(), settled_ids.begin())) return false;
+  return PoseDigest(next, before.ids) == before.pose_digest;
+}
+
+Eigen::AlignedBox3d Union(const std::vector<Eigen::AlignedBox3d>& boxes) {
+  Eigen::AlignedBox3d all;  // empty
+  for (const Eigen::AlignedBox3d& box : boxes) all.extend(box);
+  return all;
+}
+
+// The baseline casts every moved session's rays again.
+SessionMapsOptions SessionMapsFor(const MapLayerOptions& options) {
+  SessionMapsOptions maps = options.session_maps;
+  maps.always_cast_rays = maps.always_cast_rays || options.full_replay;
+  return maps;
+}
+
+}  // namespace
+
+MapLayerBuilder::MapLayerBuilder(MapLayerOptions options)
+    : options_(std::move(options)), session_maps_(SessionMapsFor(options_)) {}
+
+StatusOr<std::shared_ptr<const octomap::OcTree>> MapLayerBuilder::OctreeOf(
+    SessionStore& store, const MapState& state, const std::string& session_id) {
+  return session_maps_.At(store, session_id, SessionPoses(state, session_id));
+}
+
+Status MapLayerBuilder::Settle(SessionStore& store, const MapState& next,
+                               const std::vector<std::string>& settled_ids, MapLayers& layers,
+                               LayerUpdateReport& report) {
+  const SettledSessions& before = head_.settled_sessions;
+  const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, settled_ids);
+  report.settled_rebuilt = !leads_up;
+  if (!leads_up) {
+    spdlog::info("the settled part of the map does not lead up to version {}: folding it again "
+                 "over {} sessions",
+                 next.version, settled_ids.size());
+  }
+  std::shared_ptr<const octomap::OcTree> settled = leads_up ? head_.settled : nullptr;
+  for (size_t i = leads_up ? before.ids.size() : 0; i < settled_ids.size(); ++i) {
+    auto tree = OctreeOf(store, next, settled_ids[i]);
+    if (!tree.ok()) return tree.status();
+    auto step = change::DetectChanges(settled.get(), **tree, options_.change);
+    if (!step.ok()) return step.status();
+    settled = std::move(step->lifelong);
+    ++report.sessions_folded;
+  }
+  layers.settled = std::move(settled);
+  layers.settled_sessions = {settled_ids, PoseDigest(next, settled_ids)};
+  return Status::Ok();
+}
+
+StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState& head,
+                                             const MapState& next, const std::string& session_id,
+                                             LayerUpdateReport* report) {
+  LayerUpdateReport local;
+  LayerUpdateReport& r = report ? *report : local;
+  MapLayers layers = head_;
+  layers.version = next.version;
+  layers.removed.reset();
+  layers.added.reset();
+
+  StatusOr<std::vector<terrain::PlaceCluster>> clusters = ClustersOf(store, next, options_.terrain);
+  if (!clusters.ok()) return clusters.status();
+  layers.places = PlacesOf(*clusters, next);
+  if (!InMapFrame(next, session_id)) return layers;  // disconnected: the map is unchanged
+
+  // Settled sessions: the map-frame ones older than the active window.
+  const std::vector<std::string> map_frame = MapFrameSessions(next);
+  const size_t active = options_.active_sessions > 0 && !options_.full_replay
+                            ? static_cast<size_t>(options_.active_sessions)
+                            : map_frame.size();
+  const size_t settled_count = map_frame.size() > active ? map_frame.size() - active : 0;
+  const std::vector<std::string> settled_ids(map_frame.begin(), map_frame.begin() + settled_count);
+  const std::vector<std::string> active_ids(map_frame.begin() + settled_count, map_frame.end());
+
+  Clock::time_point start = Clock::now();
+  EXOMAP_RETURN_IF_ERROR(Settle(store, next, settled_ids, layers, r));
+  r.seconds_settle = SecondsSince(start);
+  r.moved = MovedSessions(head, next, session_id, options_.move_tolerance);
+  r.replayed = r.settled_rebuilt || !r.moved.empty() || (head_.lifelong == nullptr && head.version > 0);
+
+  // The lifelong map: the new session folded onto head's, or the active sessions re-folded
+  // onto the settled layer when the fold before the new session changed.
+  start = Clock::now();
+  std::vector<std::shared_ptr<const octomap::OcTree>> trees;
+  for (const std::string& id : r.replayed ? active_ids : std::vector<std::string>{session_id}) {
+    auto tree = OctreeOf(store, next, id);
+    if (!tree.ok()) return tree.status();
+    trees.push_back(*tree);
+  }
+  r.seconds_octree = SecondsSince(start);
+  start = Clock::now();
+  StatusOr<change::ChangeResult> changes = [&]() -> StatusOr<change::ChangeResult> {
+    if (!r.replayed) return change::DetectChanges(head_.lifelong.get(), *trees.back(), options_.change);
+    std::vector<const octomap::OcTree*> raw;
+    for (const auto& t : trees) raw.push_back(t.get());
+    return change::ReplayLifelong(layers.settled.get(), raw, options_.change);
+  }();
+  if (!changes.ok()) return changes.status();
+  r.seconds_change = SecondsSince(start);
+  r.sessions_folded += trees.size();
+  r.removed_voxels = changes->counts.removed;
+  r.added_voxels = changes->counts.added;
+  layers.lifelong = std::move(changes->lifelong);
+  layers.removed = std::move(changes->removed);
+  layers.added = std::move(changes->added);
+
+  // Cells within a stride (and the body) of what the new session and the moved ones cover,
+  // at their old places and their new, may change.
+  const double margin = options_.terrain.stride + options_.planner.CircumRadius();
+  const double lever_arm = options_.session_maps.bend_tolerance.lever_arm;
+  std::vector<Eigen::AlignedBox3d> boxes{TreeBox(*trees.back(), margin)};
+  std::vector<planning::Region> regions{TreeRegion(*trees.back(), margin)};
+  for (const std::string& id : r.moved) {
+    auto tree = OctreeOf(store, next, id);
+    if (!tree.ok()) return tree.status();
+    const double grown = margin + Displacement(head, next, id, lever_arm);
+    boxes.push_back(TreeBox(**tree, grown));
+    regions.push_back(TreeRegion(**tree, grown));
+  }
+  const bool incremental = head_.elevation != nullptr && !r.settled_rebuilt &&
+                           !(options_.full_replay && r.replayed);
+  if (incremental) r.changed_regions = regions;
+
+  start = Clock::now();
+  const Eigen::AlignedBox3d changed = Union(boxes);
+  layers.elevation = ComputeElevation(*layers.lifelong, *clusters, head_.elevation.get(),
+                                      incremental ? &changed : nullptr, options_.terrain);
+  r.seconds_terrain = SecondsSince(start);
+
+  start = Clock::now();
+  auto roadmap = ComputeRoadmap(*layers.elevation, *layers.lifelong, next, head_.roadmap.get(),
+                                r.changed_regions, options_.planner, &r.roadmap_repaired);
+  if (roadmap.ok()) {
+    layers.roadmap = std::move(roadmap).value();
+  } else {
+    // A map with no room for the body (a first short walk) is still a map: PlanPath says so.
+    spdlog::warn("map version {} has no roadmap: {}", next.version, roadmap.status().message());
+    layers.roadmap.reset();
+  }
+  r.seconds_roadmap = SecondsSince(start);
+  r.octrees = session_maps_.TakeCounters();
+  return layers;
+}
+
+}  // namespace exomap::core::pipeline

@@ -1,0 +1,138 @@
+#pragma once
+// The layers a merge adds beyond poses: the new session's octree differenced against the
+// lifelong octree (removed, added, updated lifelong map; paper eqs. 2-3), the merged
+// elevation map and the roadmap, each computed from the previous version's layers and
+// recomputed only where the merge changed the map. Also loads a committed version's layers
+// from its blobs (daemon start, rollback).
+//
+// Cost flat in history. The lifelong map is the fold of DetectChanges over the map-frame
+// sessions in merge order. A merge holds every session but the newest
+// `active_sessions` fixed (MergeOptions::active_sessions), so the fold over those older,
+// settled sessions never changes again: it is kept as a layer of its own (`settled`), and
+// each merge folds at most the one session that just left the active window into it. When
+// the merge moved active sessions, the lifelong map is re-folded from `settled` over the
+// active sessions only, each re-placed from its stored submap by a rigid correction
+// (core/pipeline/session_maps.h) instead of casting its rays again. Terrain and roadmap are
+// repaired inside the boxes the moved sessions and the new one cover. The result equals
+// the full fold over every session at the same poses, which is kept as the benchmark
+// baseline (`full_replay`).
+
+#include <octomap/OcTree.h>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/change/change_detection.h"
+#include "core/pipeline/session_maps.h"
+#include "core/planning/navigation_grid.h"
+#include "core/planning/planner_options.h"
+#include "core/planning/roadmap.h"
+#include "core/store/map_store.h"
+#include "core/store/session_store.h"
+#include "core/terrain/elevation_map.h"
+#include "core/terrain/place_clusters.h"
+#include "core/terrain/terrain_options.h"
+
+namespace exomap::core::pipeline {
+
+struct MapLayerOptions {
+  SessionMapsOptions session_maps;  // octree, carving, bend tolerance, cache bound
+  change::ChangeOptions change;
+  change::MoveTolerance move_tolerance;  // a session that moved less is not re-folded
+  terrain::TerrainOptions terrain;
+  planning::PlannerOptions planner;
+  // MergeOptions::active_sessions of the merges: sessions older than the newest this many
+  // are settled. 0: none is (every moved session is re-folded, however old).
+  int active_sessions = 0;
+  // Benchmark baseline only: after any merge that moved earlier sessions, cast every moved
+  // session's rays again, re-fold the lifelong map over every session and rebuild terrain
+  // and roadmap whole (what a merge cost before settled sessions and submaps).
+  bool full_replay = false;
+};
+
+// Which sessions a settled layer folds, and a digest of their poses when it was folded.
+struct SettledSessions {
+  std::vector<std::string> ids;  // map-frame sessions in merge order
+  uint64_t pose_digest = 0;
+  bool operator==(const SettledSessions& other) const = default;
+};
+
+// One version's layers. Pointers are null before the first merge (or for a version
+// committed before the layers existed).
+struct MapLayers {
+  int64_t version = 0;
+  std::shared_ptr<const octomap::OcTree> lifelong;
+  std::shared_ptr<const octomap::OcTree> removed;  // this version's merge only
+  std::shared_ptr<const octomap::OcTree> added;
+  std::shared_ptr<const terrain::ElevationMap> elevation;
+  std::shared_ptr<const planning::Roadmap> roadmap;
+  std::vector<terrain::LabelledPlace> places;
+  // The lifelong map folded over the settled sessions only (null while none is).
+  std::shared_ptr<const octomap::OcTree> settled;
+  SettledSessions settled_sessions;
+};
+
+// What one merge's layer update did, for logs and benchmarks.
+struct LayerUpdateReport {
+  bool replayed = false;              // active sessions moved: lifelong map re-folded
+  bool settled_rebuilt = false;       // the settled layer was folded again from nothing
+  std::vector<std::string> moved;     // the sessions that moved beyond the tolerance
+  size_t sessions_folded = 0;         // DetectChanges steps this update ran
+  size_t removed_voxels = 0, added_voxels = 0;
+  bool roadmap_repaired = false;      // false: built anew
+  SessionMapCounters octrees;         // how the session octrees were obtained
+  double seconds_octree = 0, seconds_settle = 0, seconds_change = 0, seconds_terrain = 0,
+         seconds_roadmap = 0;
+  // x-y boxes where cells may have changed (empty: everything).
+  std::vector<planning::Region> changed_regions;
+};
+
+// Keeps the head version's layers and the session octrees (bounded cache) between merges.
+// Not thread-safe: the merge worker owns it.
+class MapLayerBuilder {
+ public:
+  explicit MapLayerBuilder(MapLayerOptions options = {});
+
+  // Makes `layers` the head's (after loading them from the store).
+  void Reset(MapLayers layers) { head_ = std::move(layers); }
+
+  // The layers of `next`, the state a merge of `session_id` onto the current head produced.
+  // Stores the submaps it builds; otherwise leaves the store and the head as they are
+  // (Accept does once the version is committed).
+  StatusOr<MapLayers> Compute(SessionStore& store, const MapState& head, const MapState& next,
+                              const std::string& session_id, LayerUpdateReport* report);
+
+  // Makes `layers` (from Compute) the head's.
+  void Accept(MapLayers layers) { head_ = std::move(layers); }
+
+  const MapLayers& head() const { return head_; }
+  const MapLayerOptions& options() const { return options_; }
+  // Bytes the session octree cache holds now.
+  int64_t cached_bytes() const { return session_maps_.cached_bytes(); }
+
+ private:
+  // The settled layer for `next`: head's extended by the sessions that left the active
+  // window, or folded again from nothing when head's does not lead up to it.
+  Status Settle(SessionStore& store, const MapState& next,
+                const std::vector<std::string>& settled_ids, MapLayers& layers,
+                LayerUpdateReport& report);
+  StatusOr<std::shared_ptr<const octomap::OcTree>> OctreeOf(SessionStore& store,
+                                                            const MapState& state,
+                                                            const std::string& session_id);
+
+  MapLayerOptions options_;
+  SessionMaps session_maps_;
+  MapLayers head_;
+};
+
+// The version blobs of `layers` (MapStore names); absent layers give no blob.
+std::map<std::string, std::string> LayerBlobs(const MapLayers& layers);
+
+// Loads a committed version's layers from its blobs (absent blobs give null layers) and its
+// places from the sessions' labels.
+StatusOr<MapLayers> LoadLayers(MapStore& maps, SessionStore& store, const MapState& state,
+                               const MapLayerOptions& options);
+
+}  // namespace exomap::core::pipeline

@@ -1,0 +1,161 @@
+// A session's octree moved by a rigid correction must be the octree its rays would give at
+// the moved poses, within a voxel; and the correction must be recognised as rigid only when
+// it is.
+
+#include "core/change/submap_placement.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <set>
+
+#include "core/change/octree_voxels.h"
+#include "tests/core/change/box_scene.h"
+
+namespace exomap::core::change {
+namespace {
+
+using testing::Crate;
+using testing::Room;
+using testing::ScanBoxes;
+
+std::vector<testing::Box> Furnished() {
+  std::vector<testing::Box> boxes = Room(0, 0);
+  boxes.push_back(Crate(1.2, 0.8));
+  boxes.push_back(Crate(-1.0, -1.5));
+  return boxes;
+}
+
+std::vector<PlacedScan> Scans() {
+  const std::vector<testing::Box> boxes = Furnished();
+  return {ScanBoxes(boxes, {-1.5, 0.5, 1.0}, 1.5), ScanBoxes(boxes, {1.0, -1.0, 1.2}, 1.5)};
+}
+
+// The scans as a sensor moved by T would have taken them.
+std::vector<PlacedScan> Moved(const std::vector<PlacedScan>& scans, const Eigen::Isometry3d& T) {
+  std::vector<PlacedScan> moved;
+  for (const PlacedScan& scan : scans) {
+    PlacedScan& m = moved.emplace_back();
+    m.origin = T * scan.origin;
+    for (const Eigen::Vector3f& p : scan.points) m.points.push_back((T * p.cast<double>()).cast<float>());
+  }
+  return moved;
+}
+
+std::unique_ptr<octomap::OcTree> Build(const std::vector<PlacedScan>& scans) {
+  auto tree = BuildSessionOctree(scans, {});
+  EXPECT_TRUE(tree.ok());
+  return std::move(tree).value();
+}
+
+octomap::KeySet OccupiedKeys(const octomap::OcTree& tree) {
+  octomap::KeySet keys;
+  ForEachOccupiedVoxel(tree, [&](const octomap::OcTreeKey& k) { keys.insert(k); });
+  return keys;
+}
+
+// The fraction of `keys` with a key of `other` within one voxel (Chebyshev).
+double FractionWithinOneVoxel(const octomap::KeySet& keys, const octomap::KeySet& other) {
+  size_t near = 0;
+  for (const octomap::OcTreeKey& k : keys) {
+    bool found = false;
+    for (int dx = -1; dx <= 1 && !found; ++dx)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dz = -1; dz <= 1 && !found; ++dz)
+          found = other.count(octomap::OcTreeKey(k[0] + dx, k[1] + dy, k[2] + dz)) > 0;
+    near += found;
+  }
+  return keys.empty() ? 1.0 : double(near) / keys.size();
+}
+
+size_t KnownLeafVoxels(const octomap::OcTree& tree) {
+  size_t n = 0;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    n += size_t{1} << (3 * (tree.getTreeDepth() - it.getDepth()));
+  }
+  return n;
+}
+
+TEST(TransformOctreeTest, WholeVoxelShiftMovesEveryVoxelExactly) {
+  const auto source = Build(Scans());
+  const Eigen::Isometry3d T(Eigen::Translation3d(0.10, -0.05, 0.0));  // 2 and -1 voxels
+  const auto moved = TransformOctree(*source, T);
+  std::set<std::array<int, 3>> expected, got;
+  for (const octomap::OcTreeKey& k : OccupiedKeys(*source)) expected.insert({k[0] + 2, k[1] - 1, k[2]});
+  for (const octomap::OcTreeKey& k : OccupiedKeys(*moved)) got.insert({k[0], k[1], k[2]});
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(KnownLeafVoxels(*moved), KnownLeafVoxels(*source)) << "free space moves too";
+}
+
+TEST(TransformOctreeTest, IdentityIsACopy) {
+  const auto source = Build(Scans());
+  const auto copy = TransformOctree(*source, Eigen::Isometry3d::Identity());
+  EXPECT_EQ(SerializeOctree(*copy), SerializeOctree(*source));
+}
+
+TEST(TransformOctreeTest, SmallRotationMatchesTheRaysCastAtTheMovedPoses) {
+  const std::vector<PlacedScan> scans = Scans();
+  const Eigen::Isometry3d T = Eigen::Translation3d(0.03, 0.02, -0.01) *
+                              Eigen::AngleAxisd(0.6 * M_PI / 180, Eigen::Vector3d::UnitZ());
+  const auto resampled = TransformOctree(*Build(scans), T);
+  const auto recast = Build(Moved(scans, T));
+  const octomap::KeySet a = OccupiedKeys(*resampled), b = OccupiedKeys(*recast);
+  EXPECT_GT(FractionWithinOneVoxel(a, b), 0.99);
+  EXPECT_GT(FractionWithinOneVoxel(b, a), 0.99);
+  EXPECT_NEAR(double(a.size()) / b.size(), 1.0, 0.02);
+  EXPECT_NEAR(double(KnownLeafVoxels(*resampled)) / KnownLeafVoxels(*recast), 1.0, 0.03);
+  // Space no ray reached stays unknown.
+  EXPECT_EQ(resampled->search(8.0, 8.0, 1.0), nullptr);
+}
+
+std::map<int64_t, Pose> Trajectory() {
+  std::map<int64_t, Pose> poses;
+  for (int i = 0; i < 6; ++i) {
+    Pose p;
+    p.translation = Eigen::Vector3d(0.5 * i, 0.1 * i * i, 1.0);
+    p.rotation = Eigen::AngleAxisd(0.2 * i, Eigen::Vector3d::UnitZ());
+    poses[10 + i] = p;
+  }
+  return poses;
+}
+
+std::map<int64_t, Pose> Apply(const Eigen::Isometry3d& T, const std::map<int64_t, Pose>& poses) {
+  std::map<int64_t, Pose> out;
+  for (const auto& [id, p] : poses) out[id] = Pose::FromIsometry(T * p.ToIsometry());
+  return out;
+}
+
+TEST(RigidCorrectionTest, RecoversARigidMoveWithNoResidual) {
+  const Eigen::Isometry3d T = Eigen::Translation3d(0.3, -0.2, 0.05) *
+                              Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.1, 0.2, 1).normalized());
+  const auto c = EstimateRigidCorrection(Trajectory(), Apply(T, Trajectory()), 5.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_FALSE(c->identity);
+  EXPECT_LT(c->worst_residual, 1e-9);
+  EXPECT_TRUE(c->T.isApprox(T, 1e-9));
+}
+
+TEST(RigidCorrectionTest, SamePosesAreTheIdentity) {
+  const auto c = EstimateRigidCorrection(Trajectory(), Trajectory(), 5.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(c->identity);
+}
+
+TEST(RigidCorrectionTest, ABentSessionLeavesAResidual) {
+  std::map<int64_t, Pose> bent = Trajectory();
+  bent[15].translation.y() += 0.2;  // the last vertex pulled sideways by a loop closure
+  const auto c = EstimateRigidCorrection(Trajectory(), bent, 5.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_GT(c->worst_residual, 0.1);
+}
+
+TEST(RigidCorrectionTest, DifferentVerticesCannotBeCompared) {
+  std::map<int64_t, Pose> fewer = Trajectory();
+  fewer.erase(12);
+  EXPECT_FALSE(EstimateRigidCorrection(Trajectory(), fewer, 5.0).has_value());
+  EXPECT_FALSE(EstimateRigidCorrection({}, {}, 5.0).has_value());
+}
+
+}  // namespace
+}  // namespace exomap::core::change
