@@ -18,8 +18,9 @@ max_message_bytes: 67108864
 # store nothing. The daemon holds one upload in memory until it is stored. Default 2 GiB.
 max_upload_bytes: 2147483648
 
-# Upper bound of the in-memory cache of blobs (images, clouds) read from the store. Default 256 MiB.
-blob_cache_bytes: 268435456
+# Upper bound of the in-memory cache of blobs (images, clouds, features) read from the store.
+# A merge reads each place candidate's features and depth once or twice. Default 64 MiB.
+blob_cache_bytes: 67108864
 
 # On SIGTERM or SIGINT, in-flight requests get this many seconds to finish; uploads still
 # running after it are cancelled and store nothing. Default 10.

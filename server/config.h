@@ -15,7 +15,7 @@ struct ServerConfig {
   std::string listen = "127.0.0.1:50051";      // host:port; port 0 picks a free one
   int64_t max_message_bytes = 64ll << 20;      // one gRPC message (one keyframe)
   int64_t max_upload_bytes = 2048ll << 20;     // one whole session upload
-  int64_t blob_cache_bytes = 256ll << 20;      // lazy blob cache bound
+  int64_t blob_cache_bytes = 64ll << 20;       // lazy blob cache bound
   int shutdown_grace_seconds = 10;             // in-flight RPCs get this long on SIGTERM
   double plan_timeout_seconds = 2.0;           // PlanPath stops by then (or the call's deadline)
   std::string log_level = "info";              // trace, debug, info, warn, error

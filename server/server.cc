@@ -38,6 +38,7 @@ std::pair<core::merge::MergeOptions, core::pipeline::MapLayerOptions> PipelineOp
   layers.active_sessions = config.active_sessions;
   layers.session_maps.cache_bytes = config.map_cache_bytes;
   layers.full_replay = config.benchmark_full_replay;
+  layers.workers = config.workers;
   if (config.benchmark_full_replay) {
     spdlog::warn("benchmark_full_replay: every merge that moves a session re-folds the whole map");
   }

@@ -1,6 +1,9 @@
 #include "core/change/submap_placement.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace exomap::core::change {
 namespace {
@@ -58,6 +61,20 @@ void ResampleLeaf(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, float va
   }
 }
 
+// The index of the anchor nearest to p.
+size_t Nearest(const std::vector<Eigen::Vector3d>& anchors, const Eigen::Vector3d& p) {
+  size_t best = 0;
+  double best_d = std::numeric_limits<double>::max();
+  for (size_t i = 0; i < anchors.size(); ++i) {
+    const double d = (anchors[i] - p).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 std::optional<RigidCorrection> EstimateRigidCorrection(const std::map<int64_t, Pose>& built,
@@ -88,23 +105,65 @@ std::optional<RigidCorrection> EstimateRigidCorrection(const std::map<int64_t, P
   return correction;
 }
 
-std::unique_ptr<OcTree> TransformOctree(const OcTree& source, const Eigen::Isometry3d& T) {
-  if (T.isApprox(Eigen::Isometry3d::Identity(), 0)) return std::make_unique<OcTree>(source);
+std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(
+    const std::map<int64_t, Pose>& built, const std::map<int64_t, Pose>& now,
+    int vertices_per_piece, double lever_arm) {
+  if (built.empty() || built.size() != now.size() || vertices_per_piece < 1) return std::nullopt;
+  const size_t n = built.size(), per = static_cast<size_t>(vertices_per_piece);
+  size_t pieces = std::max<size_t>(1, (n + per / 2) / per);
+  PiecewiseCorrection correction;
+  correction.identity = true;
+  auto b = built.begin(), w = now.begin();
+  for (size_t piece = 0; piece < pieces; ++piece) {
+    const size_t count = piece + 1 == pieces ? n - piece * per : per;
+    std::map<int64_t, Pose> piece_built, piece_now;
+    for (size_t i = 0; i < count; ++i, ++b, ++w) {
+      piece_built.insert(*b);
+      piece_now.insert(*w);
+      correction.anchors.push_back(b->second.translation);
+      correction.piece_of_anchor.push_back(static_cast<int>(piece));
+    }
+    std::optional<RigidCorrection> rigid = EstimateRigidCorrection(piece_built, piece_now, lever_arm);
+    if (!rigid) return std::nullopt;
+    correction.transforms.push_back(rigid->T);
+    correction.worst_residual = std::max(correction.worst_residual, rigid->worst_residual);
+    correction.identity = correction.identity && rigid->identity;
+  }
+  return correction;
+}
+
+std::unique_ptr<OcTree> WarpOctree(const OcTree& source, const PiecewiseCorrection& correction) {
+  if (correction.identity) return std::make_unique<OcTree>(source);
   std::unique_ptr<OcTree> out = EmptyLike(source);
-  if (!source.getRoot()) return out;
+  if (!source.getRoot() || correction.transforms.empty()) return out;
+  std::vector<Eigen::Isometry3d> inverses;
+  std::vector<Eigen::Matrix3d> abs_rotations;
+  for (const Eigen::Isometry3d& T : correction.transforms) {
+    inverses.push_back(T.inverse());
+    abs_rotations.push_back(T.linear().cwiseAbs());
+  }
   const double res = source.getResolution();
-  const Eigen::Isometry3d inverse = T.inverse();
-  const Eigen::Matrix3d abs_rotation = T.linear().cwiseAbs();
   for (auto it = source.begin_leafs(), end = source.end_leafs(); it != end; ++it) {
     if (it.getDepth() == 0) continue;  // a bare root is no voxel
     const octomap::point3d first = source.keyToCoord(it.getIndexKey());
     const Eigen::Vector3d lo = Eigen::Vector3d(first.x(), first.y(), first.z()).array() - 0.5 * res;
     const Eigen::Vector3d hi = lo.array() + it.getSize();
-    ResampleLeaf(lo, hi, it->getLogOdds(), T, inverse, abs_rotation, *out);
+    const size_t piece = correction.transforms.size() == 1
+                             ? 0
+                             : correction.piece_of_anchor[Nearest(correction.anchors, 0.5 * (lo + hi))];
+    ResampleLeaf(lo, hi, it->getLogOdds(), correction.transforms[piece], inverses[piece],
+                 abs_rotations[piece], *out);
   }
   out->updateInnerOccupancy();
   out->prune();
   return out;
+}
+
+std::unique_ptr<OcTree> TransformOctree(const OcTree& source, const Eigen::Isometry3d& T) {
+  PiecewiseCorrection rigid;
+  rigid.transforms = {T};
+  rigid.identity = T.isApprox(Eigen::Isometry3d::Identity(), 0);
+  return WarpOctree(source, rigid);
 }
 
 }  // namespace exomap::core::change

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "core/change/change_detection.h"
 #include "core/session/session.h"
@@ -36,6 +37,34 @@ struct RigidCorrection {
 std::optional<RigidCorrection> EstimateRigidCorrection(const std::map<int64_t, Pose>& built,
                                                        const std::map<int64_t, Pose>& now,
                                                        double lever_arm);
+
+// A correction that may bend: the session's vertices, in id order, are cut into pieces of a
+// few consecutive vertices, each with its own rigid correction; a voxel moves with the
+// piece whose build-time vertex is nearest to it (as a deformation graph along the
+// trajectory moves the map around it).
+struct PiecewiseCorrection {
+  std::vector<Eigen::Isometry3d> transforms;  // one a piece
+  std::vector<Eigen::Vector3d> anchors;       // every vertex's position when built
+  std::vector<int> piece_of_anchor;           // the piece each anchor belongs to
+  double worst_residual = 0;                  // the worst piece's (RigidCorrection)
+  bool identity = false;                      // every pose is bit-for-bit the same
+};
+
+// Cuts `built` and `now` into pieces of `vertices_per_piece` consecutive vertices (the last
+// one takes the remainder when it would be shorter than half a piece) and estimates each
+// piece's rigid correction. nullopt as EstimateRigidCorrection.
+std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(
+    const std::map<int64_t, Pose>& built, const std::map<int64_t, Pose>& now,
+    int vertices_per_piece, double lever_arm);
+
+// `source` resampled through the correction: each source leaf moves with the piece nearest
+// to its centre, and each voxel of the result takes the value of the leaf that contains
+// its centre mapped back by that piece's transform. Where neighbouring pieces disagree, a
+// voxel may be claimed by both (the later leaf wins) or by neither (it stays unknown): a
+// seam at most as wide as their disagreement. Resolution, sensor model and pruning as
+// TransformOctree.
+std::unique_ptr<octomap::OcTree> WarpOctree(const octomap::OcTree& source,
+                                            const PiecewiseCorrection& correction);
 
 // `source` resampled through T: every finest voxel of the result takes the value of the
 // source leaf that contains its centre mapped back by T⁻¹ (nearest-voxel resampling, so

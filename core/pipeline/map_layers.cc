@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <set>
 
 #include "core/pipeline/layer_parts.h"
 
@@ -64,6 +65,25 @@ StatusOr<std::shared_ptr<const octomap::OcTree>> MapLayerBuilder::OctreeOf(
   return session_maps_.At(store, session_id, SessionPoses(state, session_id));
 }
 
+Status MapLayerBuilder::PlaceAtOnce(SessionStore& store, const MapState& head, const MapState& next,
+                                    const std::vector<std::string>& settled_ids,
+                                    const std::vector<std::string>& active_ids,
+                                    const std::vector<std::string>& moved) {
+  const SettledSessions& before = head_.settled_sessions;
+  const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, settled_ids);
+  const bool refold = !leads_up || !moved.empty() || (head_.lifelong == nullptr && head.version > 0);
+  std::vector<std::string> ids(settled_ids.begin() + (leads_up ? before.ids.size() : 0),
+                               settled_ids.end());
+  if (refold) ids.insert(ids.end(), active_ids.begin(), active_ids.end());
+  ids.push_back(active_ids.back());  // the merged session
+  std::set<std::string> seen;
+  std::vector<SessionAt> wanted;
+  for (const std::string& id : ids) {
+    if (seen.insert(id).second) wanted.push_back({id, SessionPoses(next, id)});
+  }
+  return session_maps_.Prefetch(store, wanted, options_.workers);
+}
+
 Status MapLayerBuilder::Settle(SessionStore& store, const MapState& next,
                                const std::vector<std::string>& settled_ids, MapLayers& layers,
                                LayerUpdateReport& report) {
@@ -113,10 +133,13 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
   const std::vector<std::string> settled_ids(map_frame.begin(), map_frame.begin() + settled_count);
   const std::vector<std::string> active_ids(map_frame.begin() + settled_count, map_frame.end());
 
+  r.moved = MovedSessions(head, next, session_id, options_.move_tolerance);
   Clock::time_point start = Clock::now();
+  EXOMAP_RETURN_IF_ERROR(PlaceAtOnce(store, head, next, settled_ids, active_ids, r.moved));
+  r.seconds_octree = SecondsSince(start);
+  start = Clock::now();
   EXOMAP_RETURN_IF_ERROR(Settle(store, next, settled_ids, layers, r));
   r.seconds_settle = SecondsSince(start);
-  r.moved = MovedSessions(head, next, session_id, options_.move_tolerance);
   r.replayed = r.settled_rebuilt || !r.moved.empty() || (head_.lifelong == nullptr && head.version > 0);
 
   // The lifelong map: the new session folded onto head's, or the active sessions re-folded
@@ -128,7 +151,7 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
     if (!tree.ok()) return tree.status();
     trees.push_back(*tree);
   }
-  r.seconds_octree = SecondsSince(start);
+  r.seconds_octree += SecondsSince(start);
   start = Clock::now();
   StatusOr<change::ChangeResult> changes = [&]() -> StatusOr<change::ChangeResult> {
     if (!r.replayed) return change::DetectChanges(head_.lifelong.get(), *trees.back(), options_.change);

@@ -50,6 +50,8 @@ struct MapLayerOptions {
   // session's rays again, re-fold the lifelong map over every session and rebuild terrain
   // and roadmap whole (what a merge cost before settled sessions and submaps).
   bool full_replay = false;
+  // Session octrees placed at once (0: one per core). The layers do not depend on it.
+  int workers = 0;
 };
 
 // Which sessions a settled layer folds, and a digest of their poses when it was folded.
@@ -118,6 +120,12 @@ class MapLayerBuilder {
   Status Settle(SessionStore& store, const MapState& next,
                 const std::vector<std::string>& settled_ids, MapLayers& layers,
                 LayerUpdateReport& report);
+  // Places, on the workers, the octrees this update will fold: the sessions to settle, the
+  // merged one, and the active ones when the fold is redone (moved are among them).
+  Status PlaceAtOnce(SessionStore& store, const MapState& head, const MapState& next,
+                     const std::vector<std::string>& settled_ids,
+                     const std::vector<std::string>& active_ids,
+                     const std::vector<std::string>& moved);
   StatusOr<std::shared_ptr<const octomap::OcTree>> OctreeOf(SessionStore& store,
                                                             const MapState& state,
                                                             const std::string& session_id);

@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <optional>
 
 #include "core/change/submap_placement.h"
+#include "core/common/parallel.h"
 
 namespace exomap::core::pipeline {
 namespace {
@@ -15,73 +17,114 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+void Add(const SessionMapCounters& part, SessionMapCounters& sum) {
+  sum.cache_hits += part.cache_hits;
+  sum.resampled += part.resampled;
+  sum.built += part.built;
+  sum.loaded += part.loaded;
+  sum.seconds_build += part.seconds_build;
+  sum.seconds_resample += part.seconds_resample;
+  sum.seconds_load += part.seconds_load;
+}
+
 }  // namespace
+
+const SessionSubmap* SessionMaps::Cached(const std::string& session_id,
+                                         const std::map<int64_t, Pose>& poses) {
+  auto cached = cache_.find(session_id);
+  if (cached == cache_.end() || cached->second.placed.poses != poses) return nullptr;
+  lru_.splice(lru_.begin(), lru_, cached->second.lru);
+  ++counters_.cache_hits;
+  return &cached->second.placed;
+}
 
 StatusOr<std::shared_ptr<const octomap::OcTree>> SessionMaps::At(
     SessionStore& store, const std::string& session_id, const std::map<int64_t, Pose>& poses) {
-  auto cached = cache_.find(session_id);
-  if (cached != cache_.end() && cached->second.placed.poses == poses) {
-    lru_.splice(lru_.begin(), lru_, cached->second.lru);
-    ++counters_.cache_hits;
-    return cached->second.placed.tree;
+  if (const SessionSubmap* cached = Cached(session_id, poses)) return cached->tree;
+  StatusOr<SessionSubmap> placed = Place(store, session_id, poses, &counters_);
+  if (!placed.ok()) return placed.status();
+  std::shared_ptr<const octomap::OcTree> tree = placed->tree;
+  Remember(session_id, std::move(placed).value());
+  return tree;
+}
+
+Status SessionMaps::Prefetch(SessionStore& store, const std::vector<SessionAt>& sessions,
+                             int workers) {
+  std::vector<const SessionAt*> missing;
+  for (const SessionAt& s : sessions) {
+    if (!Cached(s.id, s.poses)) missing.push_back(&s);
   }
-  if (options_.always_cast_rays) {
-    StatusOr<SessionSubmap> built = BuildAndStore(store, session_id, poses);
-    if (!built.ok()) return built.status();
-    Remember(session_id, *built);
-    return built->tree;
+  std::vector<std::optional<SessionSubmap>> placed(missing.size());
+  std::vector<SessionMapCounters> counters(missing.size());
+  EXOMAP_RETURN_IF_ERROR(ParallelFor(missing.size(), workers, [&](size_t i) {
+    StatusOr<SessionSubmap> submap = Place(store, missing[i]->id, missing[i]->poses, &counters[i]);
+    if (!submap.ok()) return submap.status();
+    placed[i] = std::move(submap).value();
+    return Status::Ok();
+  }));
+  for (size_t i = 0; i < missing.size(); ++i) {
+    Add(counters[i], counters_);
+    Remember(missing[i]->id, std::move(*placed[i]));
   }
-  StatusOr<SessionSubmap> stored = StoredOrBuilt(store, session_id, poses);
+  return Status::Ok();
+}
+
+StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::string& session_id,
+                                           const std::map<int64_t, Pose>& poses,
+                                           SessionMapCounters* counters) const {
+  if (options_.always_cast_rays) return BuildAndStore(store, session_id, poses, counters);
+  StatusOr<SessionSubmap> stored = StoredOrBuilt(store, session_id, poses, counters);
   if (!stored.ok()) return stored.status();
-  const auto correction = change::EstimateRigidCorrection(stored->poses, poses,
-                                                          options_.bend_tolerance.lever_arm);
-  SessionSubmap placed;
-  if (correction && correction->identity) {
-    placed = std::move(stored).value();
-  } else if (correction && correction->worst_residual <= options_.bend_tolerance.distance) {
+  const auto correction = change::EstimatePiecewiseCorrection(
+      stored->poses, poses, options_.vertices_per_piece, options_.bend_tolerance.lever_arm);
+  if (correction && correction->identity) return stored;
+  if (correction && correction->worst_residual <= options_.bend_tolerance.distance) {
     const Clock::time_point start = Clock::now();
+    SessionSubmap placed;
     placed.poses = poses;
-    placed.tree = change::TransformOctree(*stored->tree, correction->T);
-    ++counters_.resampled;
-    counters_.seconds_resample += SecondsSince(start);
-  } else {
-    spdlog::debug("session {} bent by {:.3f} m since its submap was built: casting its rays again",
-                  session_id, correction ? correction->worst_residual : -1.0);
-    StatusOr<SessionSubmap> built = BuildAndStore(store, session_id, poses);
-    if (!built.ok()) return built.status();
-    placed = std::move(built).value();
+    placed.tree = change::WarpOctree(*stored->tree, *correction);
+    ++counters->resampled;
+    counters->seconds_resample += SecondsSince(start);
+    return placed;
   }
-  Remember(session_id, placed);
-  return placed.tree;
+  spdlog::info("session {} bent by {:.3f} m since its submap was cast (tolerance {:.3f} m): "
+               "casting its rays again",
+               session_id, correction ? correction->worst_residual : -1.0,
+               options_.bend_tolerance.distance);
+  return BuildAndStore(store, session_id, poses, counters);
 }
 
 StatusOr<SessionSubmap> SessionMaps::StoredOrBuilt(SessionStore& store,
                                                    const std::string& session_id,
-                                                   const std::map<int64_t, Pose>& poses) {
+                                                   const std::map<int64_t, Pose>& poses,
+                                                   SessionMapCounters* counters) const {
   const Clock::time_point start = Clock::now();
   StatusOr<std::string> bytes = store.GetSubmap(session_id);
-  if (bytes.status().code() == StatusCode::kNotFound) return BuildAndStore(store, session_id, poses);
+  if (bytes.status().code() == StatusCode::kNotFound) {
+    return BuildAndStore(store, session_id, poses, counters);
+  }
   if (!bytes.ok()) return bytes.status();
   StatusOr<SessionSubmap> submap = DeserializeSubmap(*bytes);
-  ++counters_.loaded;
-  counters_.seconds_load += SecondsSince(start);
+  ++counters->loaded;
+  counters->seconds_load += SecondsSince(start);
   if (!submap.ok()) {
     spdlog::warn("the stored submap of session {} is unreadable ({}); casting its rays again",
                  session_id, submap.status().message());
-    return BuildAndStore(store, session_id, poses);
+    return BuildAndStore(store, session_id, poses, counters);
   }
   return submap;
 }
 
 StatusOr<SessionSubmap> SessionMaps::BuildAndStore(SessionStore& store,
                                                    const std::string& session_id,
-                                                   const std::map<int64_t, Pose>& poses) {
+                                                   const std::map<int64_t, Pose>& poses,
+                                                   SessionMapCounters* counters) const {
   const Clock::time_point start = Clock::now();
   StatusOr<SessionSubmap> built = BuildSessionSubmap(store, session_id, poses, options_.build);
   if (!built.ok()) return built.status();
   EXOMAP_RETURN_IF_ERROR(store.PutSubmap(session_id, SerializeSubmap(*built)));
-  ++counters_.built;
-  counters_.seconds_build += SecondsSince(start);
+  ++counters->built;
+  counters->seconds_build += SecondsSince(start);
   return built;
 }
 

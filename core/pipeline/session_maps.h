@@ -1,10 +1,10 @@
 #pragma once
 // Session octrees at the poses a map version gives them, without casting rays again when a
-// merge only moved a session: each session's submap is built from its rays once and stored
-// (SessionStore::PutSubmap); asked for other poses, it is resampled through the rigid
-// correction between the two (core/change/submap_placement.h) when that correction explains
-// every vertex within a tolerance, and built again from its rays (and stored again) when
-// the merge bent the session further. Placed octrees are kept in a least-recently-used cache
+// merge only moved or bent a session: each session's submap is built from its rays once and
+// stored (SessionStore::PutSubmap); asked for other poses, it is resampled through the
+// piecewise-rigid correction between the two (core/change/submap_placement.h: a rigid
+// correction for every few consecutive vertices) when every piece's correction explains its
+// vertices within a tolerance, and built again from its rays (and stored again) otherwise. Placed octrees are kept in a least-recently-used cache
 // bounded in bytes. Not thread-safe: the merge worker owns it.
 
 #include <cstdint>
@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/change/change_detection.h"
 #include "core/pipeline/session_submap.h"
@@ -21,9 +22,11 @@ namespace exomap::core::pipeline {
 
 struct SessionMapsOptions {
   SubmapBuildOptions build;
-  // A moved session is resampled when one rigid correction explains every vertex within
-  // this (translation + angle × lever arm), and rebuilt from its rays otherwise. One voxel.
+  // A moved session is resampled when each piece's rigid correction explains the piece's
+  // vertices within this (translation + angle × lever arm), and rebuilt from its rays
+  // otherwise. One voxel at the end of a 5 m ray.
   change::MoveTolerance bend_tolerance{0.05, 5.0};
+  int vertices_per_piece = 10;  // consecutive vertices that move as one rigid piece
   int64_t cache_bytes = 256ll << 20;  // placed octrees kept in memory
   // Benchmark baseline only: always cast the rays again, never resample (the cost before
   // submaps existed).
@@ -39,6 +42,12 @@ struct SessionMapCounters {
   double seconds_build = 0, seconds_resample = 0, seconds_load = 0;
 };
 
+// One session and the poses its octree is wanted at.
+struct SessionAt {
+  std::string id;
+  std::map<int64_t, Pose> poses;
+};
+
 class SessionMaps {
  public:
   explicit SessionMaps(SessionMapsOptions options = {}) : options_(std::move(options)) {}
@@ -48,6 +57,11 @@ class SessionMaps {
   StatusOr<std::shared_ptr<const octomap::OcTree>> At(SessionStore& store,
                                                       const std::string& session_id,
                                                       const std::map<int64_t, Pose>& poses);
+
+  // Places the octrees of several sessions at once, on up to `workers` threads (0: every
+  // core), as At would one after the other; At then finds them in the cache while it holds
+  // them. The octrees do not depend on the number of workers.
+  Status Prefetch(SessionStore& store, const std::vector<SessionAt>& sessions, int workers);
 
   // Counters since the last call, then zero.
   SessionMapCounters TakeCounters();
@@ -61,11 +75,20 @@ class SessionMaps {
     size_t bytes = 0;
     std::list<std::string>::iterator lru;
   };
+  // The cached octree of the session at exactly these poses (marked used), or null.
+  const SessionSubmap* Cached(const std::string& session_id, const std::map<int64_t, Pose>& poses);
+  // The session's octree at `poses`, from its stored submap or its rays; touches no cache,
+  // so several may run at once.
+  StatusOr<SessionSubmap> Place(SessionStore& store, const std::string& session_id,
+                                const std::map<int64_t, Pose>& poses,
+                                SessionMapCounters* counters) const;
   // The stored submap, or one built from the rays at `poses` and stored.
   StatusOr<SessionSubmap> StoredOrBuilt(SessionStore& store, const std::string& session_id,
-                                        const std::map<int64_t, Pose>& poses);
+                                        const std::map<int64_t, Pose>& poses,
+                                        SessionMapCounters* counters) const;
   StatusOr<SessionSubmap> BuildAndStore(SessionStore& store, const std::string& session_id,
-                                        const std::map<int64_t, Pose>& poses);
+                                        const std::map<int64_t, Pose>& poses,
+                                        SessionMapCounters* counters) const;
   void Remember(const std::string& session_id, SessionSubmap placed);
 
   SessionMapsOptions options_;

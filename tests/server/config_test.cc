@@ -47,6 +47,28 @@ TEST(ConfigTest, FileOverridesDefaults) {
   EXPECT_EQ(config.upload_limits.max_vertices, 7);
 }
 
+TEST(ConfigTest, MapCostKeysAreReadAndChecked) {
+  ServerConfig config;
+  EXPECT_EQ(config.active_sessions, 5);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("map", "active_sessions: 3\nmap_cache_bytes: 1000\n"
+                                              "workers: 2\nbenchmark_full_replay: true\n"),
+                             &config)
+                  .ok());
+  EXPECT_EQ(config.active_sessions, 3);
+  EXPECT_EQ(config.map_cache_bytes, 1000);
+  EXPECT_EQ(config.workers, 2);
+  EXPECT_TRUE(config.benchmark_full_replay);
+  EXPECT_TRUE(ValidateConfig(config).ok());
+  config.active_sessions = -1;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("active_sessions"));
+  config = ServerConfig();
+  config.map_cache_bytes = -5;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("map_cache_bytes"));
+  config = ServerConfig();
+  config.workers = 1000;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("workers"));
+}
+
 TEST(ConfigTest, TyposAndBadValuesAreErrorsNamingTheKey) {
   ServerConfig config;
   EXPECT_THAT(LoadConfigFile(WriteTemp("typo", "lisen: x\n"), &config).message(),

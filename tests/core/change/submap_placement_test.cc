@@ -109,6 +109,49 @@ TEST(TransformOctreeTest, SmallRotationMatchesTheRaysCastAtTheMovedPoses) {
   EXPECT_EQ(resampled->search(8.0, 8.0, 1.0), nullptr);
 }
 
+TEST(WarpOctreeTest, EachPieceMovesTheVoxelsNearestToIt) {
+  // Two keyframes in two rooms 10 m apart; the merge moves the second one 15 cm (three
+  // voxels) across its room and leaves the first where it was.
+  std::vector<testing::Box> boxes = Room(0, 0);
+  for (const testing::Box& b : Room(10, 0)) boxes.push_back(b);
+  boxes.push_back(Crate(11.0, 1.0));
+  const std::vector<PlacedScan> scans = {ScanBoxes(boxes, {0.5, 0.5, 1.0}, 1.5),
+                                         ScanBoxes(boxes, {10.5, -0.5, 1.0}, 1.5)};
+  std::map<int64_t, Pose> built, now;
+  for (int i = 0; i < 2; ++i) built[i].translation = scans[i].origin;
+  now = built;
+  const Eigen::Isometry3d shift(Eigen::Translation3d(0.0, 0.15, 0.0));
+  now[1].translation = shift * now[1].translation;
+  const auto correction = EstimatePiecewiseCorrection(built, now, 1, 5.0);
+  ASSERT_TRUE(correction.has_value());
+  ASSERT_EQ(correction->transforms.size(), 2u);
+  EXPECT_LT(correction->worst_residual, 1e-9) << "each piece is rigid";
+  const auto source = Build(scans);
+  const octomap::KeySet truth = OccupiedKeys(*Build({scans[0], Moved({scans[1]}, shift)[0]}));
+  const octomap::KeySet warped = OccupiedKeys(*WarpOctree(*source, *correction));
+  EXPECT_GT(FractionWithinOneVoxel(warped, truth), 0.99);
+  EXPECT_GT(FractionWithinOneVoxel(truth, warped), 0.99);
+  // One rigid correction for both (their mean) leaves both rooms 7.5 cm off.
+  const auto rigid = EstimateRigidCorrection(built, now, 5.0);
+  EXPECT_GT(rigid->worst_residual, 0.07);
+  const octomap::KeySet moved = OccupiedKeys(*TransformOctree(*source, rigid->T));
+  EXPECT_LT(FractionWithinOneVoxel(moved, truth), 0.95) << "the walls across the shift are off";
+}
+
+TEST(WarpOctreeTest, PiecesTakeConsecutiveVerticesAndTheRemainder) {
+  std::map<int64_t, Pose> poses;
+  for (int i = 0; i < 23; ++i) poses[i].translation.x() = i;
+  const auto c = EstimatePiecewiseCorrection(poses, poses, 10, 5.0);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(c->identity);
+  ASSERT_EQ(c->transforms.size(), 2u) << "23 vertices: 10, then the remaining 13";
+  EXPECT_EQ(c->piece_of_anchor[9], 0);
+  EXPECT_EQ(c->piece_of_anchor[10], 1);
+  EXPECT_EQ(c->piece_of_anchor[22], 1);
+  EXPECT_EQ(EstimatePiecewiseCorrection(poses, poses, 30, 5.0)->transforms.size(), 1u);
+  EXPECT_FALSE(EstimatePiecewiseCorrection(poses, poses, 0, 5.0).has_value());
+}
+
 std::map<int64_t, Pose> Trajectory() {
   std::map<int64_t, Pose> poses;
   for (int i = 0; i < 6; ++i) {

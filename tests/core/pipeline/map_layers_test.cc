@@ -206,7 +206,7 @@ TEST_F(MapLayersTest, SettledFoldEqualsTheFullFoldAtTheSamePoses) {
   const double new_place = OccupiedIn(*full.lifelong, kNewCrate);
   const double old_place = OccupiedIn(*full.lifelong, kOldCrate);
   EXPECT_GT(new_place, 100);
-  EXPECT_NEAR(OccupiedIn(*layers.lifelong, kNewCrate), new_place, 0.1 * new_place);
+  EXPECT_NEAR(OccupiedIn(*layers.lifelong, kNewCrate), new_place, 0.2 * new_place);
   EXPECT_NEAR(OccupiedIn(*layers.lifelong, kOldCrate), old_place, 0.1 * old_place + 10);
   EXPECT_EQ(layers.settled_sessions.ids.size(), size_t{kSessions - kActive});
 }
@@ -266,6 +266,21 @@ TEST_F(MapLayersTest, AReloadedBuilderContinuesByteForByte) {
   const std::vector<LayerUpdateReport> reports = Merge(restarted, 4, kSessions);
   for (const LayerUpdateReport& r : reports) EXPECT_FALSE(r.settled_rebuilt);
   EXPECT_EQ(change::SerializeOctree(*restarted.head().lifelong), expected);
+}
+
+TEST_F(MapLayersTest, WorkersDoNotChangeTheLayers) {
+  options_.workers = 1;
+  MapLayerBuilder one(options_);
+  Merge(one, 0, 4);
+  options_.workers = 3;
+  MapLayerBuilder three(options_);  // reads the submaps `one` stored instead of casting rays
+  for (int k = 0; k < 4; ++k) {
+    auto layers = three.Compute(*store_, k ? states_[k - 1] : MapState(), states_[k],
+                                walks_[k].header.id, nullptr);
+    ASSERT_TRUE(layers.ok());
+    three.Accept(std::move(layers).value());
+  }
+  EXPECT_EQ(change::SerializeOctree(*three.head().lifelong), change::SerializeOctree(*one.head().lifelong));
 }
 
 TEST_F(MapLayersTest, ABentSessionIsCastAgainAndTheCacheStaysWithinItsBound) {

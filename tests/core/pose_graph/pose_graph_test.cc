@@ -89,6 +89,26 @@ TEST(PoseGraphTest, ConstantSessionStaysBitIdentical) {
   EXPECT_TRUE(result->auto_anchored.empty());
 }
 
+TEST(PoseGraphTest, WarmStartedConstantSessionStaysBitIdentical) {
+  // A merge warm-starts every session from the previous solution; one held constant must
+  // come back with those poses bit for bit (the map layers compare them to the last bit).
+  const SyntheticGraph a = MakeRectangleWalk({});
+  PoseGraph graph;
+  ASSERT_TRUE(graph.AddSession(0, a.vertices).ok());
+  ASSERT_TRUE(graph.AddSessionEdges(0, a.edges).ok());
+  std::map<VertexKey, Pose> previous;
+  for (const Vertex& v : a.vertices) {
+    Pose p = v.T_m_b;
+    p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * v.id + 0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+    p.translation += Eigen::Vector3d(0.1, -0.2, 0.3);
+    previous[{0, v.id}] = p;
+  }
+  ASSERT_EQ(graph.SetPoses(previous), static_cast<int>(a.vertices.size()));
+  ASSERT_TRUE(graph.SetSessionConstant(0).ok());
+  ASSERT_TRUE(graph.Optimize({}).ok());
+  EXPECT_EQ(graph.Poses(), previous);
+}
+
 TEST(PoseGraphTest, TwoSessionMergeAlignsWrongInitialOffset) {
   SyntheticOptions oa;
   oa.sigma_t = 0;  // exact odometry: the merge alone decides B's placement
