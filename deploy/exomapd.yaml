@@ -44,15 +44,17 @@ upload_limits:
 # Older sessions are settled: held where they are, and their part of the lifelong map is
 # folded once and kept, so a merge costs the same on walk 500 as on walk 5. Larger values
 # let later walks correct more of the past at a cost that grows with this number;
-# 0 keeps every session active (the cost then grows with the number of walks). Default 5.
-active_sessions: 5
+# 0 keeps every session active (the cost then grows with the number of walks). Default 3.
+active_sessions: 3
 
-# Upper bound of the in-memory cache of session octrees (the active sessions' volumetric
-# maps at their current poses), least recently used evicted first. A miss reads the
-# session's stored submap. Besides this cache and blob_cache_bytes, the daemon holds the
-# head version's layers (lifelong octree, settled octree, elevation map, roadmap), whose
-# size follows the building, not the number of walks. Default 192 MiB.
-map_cache_bytes: 201326592
+# Upper bound of the session octrees kept between merges (volumetric maps at their poses of
+# the head version), least recently used evicted first; a miss reads the session's stored
+# submap. A merge itself holds the octrees it folds (active_sessions + 2 sessions, some
+# 40 MB each in a building of a few rooms) while it runs, whatever this bound. Besides this
+# cache and blob_cache_bytes, the daemon holds the head version's layers (lifelong and
+# settled octrees, elevation map, roadmap), whose size follows the building, not the number
+# of walks. Default 64 MiB.
+map_cache_bytes: 67108864
 
 # Keyframes whose features are extracted, or whose place candidates are registered, at
 # once during a merge. 0 uses every core. The merge's result does not depend on it.

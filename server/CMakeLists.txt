@@ -25,5 +25,9 @@ target_link_libraries(exomap_server PUBLIC
   exomap_core exomap_storage exomap_proto exomap_convert
   gRPC::grpc++ gRPC::grpc++_reflection yaml-cpp spdlog::spdlog)
 
+# jemalloc as the daemon's allocator: OctoMap allocates every octree node on its own, and
+# glibc's malloc kept the freed nodes of each merge's octree copies (RSS 1.1 GB after ten
+# walks against 0.4 GB of live data); jemalloc returns them (docs/benchmarks.md).
+find_library(JEMALLOC_LIBRARY NAMES jemalloc REQUIRED)
 add_executable(exomapd main.cc)
-target_link_libraries(exomapd PRIVATE exomap_server CLI11::CLI11)
+target_link_libraries(exomapd PRIVATE exomap_server CLI11::CLI11 ${JEMALLOC_LIBRARY})

@@ -20,8 +20,8 @@ struct ServerConfig {
   double plan_timeout_seconds = 2.0;           // PlanPath stops by then (or the call's deadline)
   std::string log_level = "info";              // trace, debug, info, warn, error
   core::UploadLimits upload_limits;            // per-upload content limits
-  int active_sessions = 5;                     // newest map-frame sessions a merge may move
-  int64_t map_cache_bytes = 192ll << 20;       // session octrees kept in memory
+  int active_sessions = 3;                     // newest map-frame sessions a merge may move
+  int64_t map_cache_bytes = 64ll << 20;        // session octrees kept in memory
   bool benchmark_full_replay = false;          // benchmark baseline: re-fold everything
   int workers = 0;                             // keyframes processed at once; 0: every core
 };

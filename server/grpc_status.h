@@ -1,5 +1,5 @@
 #pragma once
-// The one mapping from core::Status to gRPC status codes (CONVENTIONS.md, habit 5).
+// The one mapping from core::Status to gRPC status codes.
 
 #include <grpcpp/support/status.h>
 

@@ -12,6 +12,10 @@
 #include "server/config.h"
 #include "server/server.h"
 
+// jemalloc (linked into exomapd) reads its options from this symbol: a background thread
+// returns freed pages to the system within a second, so an idle daemon holds what it uses.
+extern "C" const char* malloc_conf = "background_thread:true,dirty_decay_ms:1000,muzzy_decay_ms:0";
+
 namespace {
 
 using exomap::server::ServerConfig;

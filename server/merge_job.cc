@@ -1,6 +1,5 @@
 #include "server/merge_job.h"
 
-#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include "server/snapshot_loader.h"
@@ -172,7 +171,6 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
       session_id, core::SessionStateName(result->session_state), head_.version, d.keyframes,
       d.candidates_queried, d.registrations_accepted, d.registrations_attempted, d.edges_added,
       d.seconds.pose_graph, d.seconds.total);
-  malloc_trim(0);  // the merge's octree copies are freed: give their pages back to the system
   MergeProgressEvent done = Event(session_id, "done", 1);
   done.state = result->session_state;
   done.reason = result->session_reason;

@@ -1,6 +1,6 @@
 #pragma once
 // The merge job queue: uploads are merged one at a time, in arrival order, on one worker
-// thread, so RPC handlers never run long work (CONVENTIONS.md, habit 7). Progress is
+// thread, so RPC handlers never run long work. Progress is
 // published on a board that WatchSession streams from.
 
 #include <atomic>

@@ -9,7 +9,7 @@ namespace {
 using core::Status;
 using core::StatusOr;
 
-// Migration 1: the data model of DESIGN.md. Blob data is the last column of its row so that
+// Migration 1: the data model (docs/architecture.md, docs/formats.md). Blob data is the last column of its row so that
 // reading a blob's metadata never touches the overflow pages that hold its bytes.
 constexpr const char* kMigration1 = R"sql(
 CREATE TABLE upload_counter (

@@ -62,6 +62,8 @@ MapLayerBuilder::MapLayerBuilder(MapLayerOptions options)
 
 StatusOr<std::shared_ptr<const octomap::OcTree>> MapLayerBuilder::OctreeOf(
     SessionStore& store, const MapState& state, const std::string& session_id) {
+  auto placed = placed_.find(session_id);
+  if (placed != placed_.end()) return placed->second;
   return session_maps_.At(store, session_id, SessionPoses(state, session_id));
 }
 
@@ -81,7 +83,10 @@ Status MapLayerBuilder::PlaceAtOnce(SessionStore& store, const MapState& head, c
   for (const std::string& id : ids) {
     if (seen.insert(id).second) wanted.push_back({id, SessionPoses(next, id)});
   }
-  return session_maps_.Prefetch(store, wanted, options_.workers);
+  StatusOr<SessionMaps::Placed> placed = session_maps_.PlaceAll(store, wanted, options_.workers);
+  if (!placed.ok()) return placed.status();
+  placed_ = std::move(placed).value();
+  return Status::Ok();
 }
 
 Status MapLayerBuilder::Settle(SessionStore& store, const MapState& next,
@@ -114,6 +119,11 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
                                              LayerUpdateReport* report) {
   LayerUpdateReport local;
   LayerUpdateReport& r = report ? *report : local;
+  // Between merges only the cache, within its bound, keeps session octrees.
+  struct DropPlaced {
+    SessionMaps::Placed& placed;
+    ~DropPlaced() { placed.clear(); }
+  } drop_placed{placed_};
   MapLayers layers = head_;
   layers.version = next.version;
   layers.removed.reset();

@@ -120,8 +120,9 @@ class MapLayerBuilder {
   Status Settle(SessionStore& store, const MapState& next,
                 const std::vector<std::string>& settled_ids, MapLayers& layers,
                 LayerUpdateReport& report);
-  // Places, on the workers, the octrees this update will fold: the sessions to settle, the
-  // merged one, and the active ones when the fold is redone (moved are among them).
+  // Places, on the workers, the octrees this update will fold (into placed_): the sessions
+  // to settle, the merged one, and the active ones when the fold is redone (moved are among
+  // them).
   Status PlaceAtOnce(SessionStore& store, const MapState& head, const MapState& next,
                      const std::vector<std::string>& settled_ids,
                      const std::vector<std::string>& active_ids,
@@ -133,6 +134,7 @@ class MapLayerBuilder {
   MapLayerOptions options_;
   SessionMaps session_maps_;
   MapLayers head_;
+  SessionMaps::Placed placed_;  // the octrees the running Compute placed at once
 };
 
 // The version blobs of `layers` (MapStore names); absent layers give no blob.

@@ -48,11 +48,17 @@ StatusOr<std::shared_ptr<const octomap::OcTree>> SessionMaps::At(
   return tree;
 }
 
-Status SessionMaps::Prefetch(SessionStore& store, const std::vector<SessionAt>& sessions,
-                             int workers) {
+StatusOr<SessionMaps::Placed> SessionMaps::PlaceAll(SessionStore& store,
+                                                    const std::vector<SessionAt>& sessions,
+                                                    int workers) {
+  Placed trees;
   std::vector<const SessionAt*> missing;
   for (const SessionAt& s : sessions) {
-    if (!Cached(s.id, s.poses)) missing.push_back(&s);
+    if (const SessionSubmap* cached = Cached(s.id, s.poses)) {
+      trees[s.id] = cached->tree;
+    } else {
+      missing.push_back(&s);
+    }
   }
   std::vector<std::optional<SessionSubmap>> placed(missing.size());
   std::vector<SessionMapCounters> counters(missing.size());
@@ -64,9 +70,10 @@ Status SessionMaps::Prefetch(SessionStore& store, const std::vector<SessionAt>& 
   }));
   for (size_t i = 0; i < missing.size(); ++i) {
     Add(counters[i], counters_);
+    trees[missing[i]->id] = placed[i]->tree;
     Remember(missing[i]->id, std::move(*placed[i]));
   }
-  return Status::Ok();
+  return trees;
 }
 
 StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::string& session_id,

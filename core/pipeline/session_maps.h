@@ -26,7 +26,7 @@ struct SessionMapsOptions {
   // vertices within this (translation + angle × lever arm), and rebuilt from its rays
   // otherwise. One voxel at the end of a 5 m ray.
   change::MoveTolerance bend_tolerance{0.05, 5.0};
-  int vertices_per_piece = 10;  // consecutive vertices that move as one rigid piece
+  int vertices_per_piece = 5;  // consecutive vertices that move as one rigid piece
   int64_t cache_bytes = 256ll << 20;  // placed octrees kept in memory
   // Benchmark baseline only: always cast the rays again, never resample (the cost before
   // submaps existed).
@@ -58,10 +58,12 @@ class SessionMaps {
                                                       const std::string& session_id,
                                                       const std::map<int64_t, Pose>& poses);
 
-  // Places the octrees of several sessions at once, on up to `workers` threads (0: every
-  // core), as At would one after the other; At then finds them in the cache while it holds
-  // them. The octrees do not depend on the number of workers.
-  Status Prefetch(SessionStore& store, const std::vector<SessionAt>& sessions, int workers);
+  // The octrees of several sessions, placed at once on up to `workers` threads (0: every
+  // core) as At would one after the other, by session id; the cache keeps them too while its
+  // bound allows. The octrees do not depend on the number of workers.
+  using Placed = std::map<std::string, std::shared_ptr<const octomap::OcTree>>;
+  StatusOr<Placed> PlaceAll(SessionStore& store, const std::vector<SessionAt>& sessions,
+                            int workers);
 
   // Counters since the last call, then zero.
   SessionMapCounters TakeCounters();

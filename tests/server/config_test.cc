@@ -49,12 +49,12 @@ TEST(ConfigTest, FileOverridesDefaults) {
 
 TEST(ConfigTest, MapCostKeysAreReadAndChecked) {
   ServerConfig config;
-  EXPECT_EQ(config.active_sessions, 5);
-  ASSERT_TRUE(LoadConfigFile(WriteTemp("map", "active_sessions: 3\nmap_cache_bytes: 1000\n"
+  EXPECT_EQ(config.active_sessions, 3);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("map", "active_sessions: 7\nmap_cache_bytes: 1000\n"
                                               "workers: 2\nbenchmark_full_replay: true\n"),
                              &config)
                   .ok());
-  EXPECT_EQ(config.active_sessions, 3);
+  EXPECT_EQ(config.active_sessions, 7);
   EXPECT_EQ(config.map_cache_bytes, 1000);
   EXPECT_EQ(config.workers, 2);
   EXPECT_TRUE(config.benchmark_full_replay);
