@@ -294,7 +294,9 @@ TEST_F(MapLayersTest, ABentSessionIsCastAgainAndTheCacheStaysWithinItsBound) {
   auto layers = builder.Compute(*store_, states_[1], bent, walks_[2].header.id, &report);
   ASSERT_TRUE(layers.ok());
   EXPECT_EQ(report.octrees.built, 2) << "the new session and the bent one";
-  EXPECT_EQ(report.octrees.resampled, 0);
+  // The first walk, settling now, was moved by merge 2: re-placed from its stored submap (the cache
+  // of one byte keeps nothing between merges), not cast again.
+  EXPECT_EQ(report.octrees.resampled, 1);
   const int64_t one_tree = static_cast<int64_t>(layers->lifelong->memoryUsage());
   EXPECT_LT(builder.cached_bytes(), 2 * one_tree);
 }
