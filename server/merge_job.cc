@@ -77,7 +77,8 @@ void MergeJob::Reject(const std::string& session_id, const std::string& reason,
 }
 
 void MergeJob::ReloadLayers() {
-  core::StatusOr<pipeline::MapLayers> loaded = pipeline::LoadLayers(*maps_, *store_, head_, layers_.options());
+  core::StatusOr<pipeline::MapLayers> loaded =
+      pipeline::LoadLayers(*maps_, *store_, head_, layers_.options());
   if (!loaded.ok()) {
     spdlog::error("cannot load the layers of map version {} ({}); the next merge rebuilds them",
                   head_.version, loaded.status().message());

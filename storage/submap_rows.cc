@@ -36,15 +36,15 @@ Status UpsertSubmap(Db* db, const std::string& session_id, const std::string& by
   stmt->BindBlob(4, *compressed);
   Status status = stmt->Run();
   if (!status.ok()) {
-    return Status(status.code(), "storing the submap of session '" + session_id +
-                                     "': " + status.message());
+    return Status(status.code(),
+                  "storing the submap of session '" + session_id + "': " + status.message());
   }
   return Status::Ok();
 }
 
 StatusOr<std::string> ReadSubmap(Db* db, const std::string& session_id) {
-  StatusOr<Stmt> stmt = db->Prepare(
-      "SELECT codec, size, sha256, data FROM session_submaps WHERE session_id = ?");
+  StatusOr<Stmt> stmt =
+      db->Prepare("SELECT codec, size, sha256, data FROM session_submaps WHERE session_id = ?");
   if (!stmt.ok()) return stmt.status();
   stmt->Bind(1, session_id);
   StatusOr<bool> row = stmt->Step();

@@ -105,9 +105,10 @@ std::optional<RigidCorrection> EstimateRigidCorrection(const std::map<int64_t, P
   return correction;
 }
 
-std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(
-    const std::map<int64_t, Pose>& built, const std::map<int64_t, Pose>& now,
-    int vertices_per_piece, double lever_arm) {
+std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(const std::map<int64_t, Pose>& built,
+                                                               const std::map<int64_t, Pose>& now,
+                                                               int vertices_per_piece,
+                                                               double lever_arm) {
   if (built.empty() || built.size() != now.size() || vertices_per_piece < 1) return std::nullopt;
   const size_t n = built.size(), per = static_cast<size_t>(vertices_per_piece);
   size_t pieces = std::max<size_t>(1, (n + per / 2) / per);
@@ -123,7 +124,8 @@ std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(
       correction.anchors.push_back(b->second.translation);
       correction.piece_of_anchor.push_back(static_cast<int>(piece));
     }
-    std::optional<RigidCorrection> rigid = EstimateRigidCorrection(piece_built, piece_now, lever_arm);
+    std::optional<RigidCorrection> rigid =
+        EstimateRigidCorrection(piece_built, piece_now, lever_arm);
     if (!rigid) return std::nullopt;
     correction.transforms.push_back(rigid->T);
     correction.worst_residual = std::max(correction.worst_residual, rigid->worst_residual);
@@ -148,9 +150,10 @@ std::unique_ptr<OcTree> WarpOctree(const OcTree& source, const PiecewiseCorrecti
     const octomap::point3d first = source.keyToCoord(it.getIndexKey());
     const Eigen::Vector3d lo = Eigen::Vector3d(first.x(), first.y(), first.z()).array() - 0.5 * res;
     const Eigen::Vector3d hi = lo.array() + it.getSize();
-    const size_t piece = correction.transforms.size() == 1
-                             ? 0
-                             : correction.piece_of_anchor[Nearest(correction.anchors, 0.5 * (lo + hi))];
+    const size_t piece =
+        correction.transforms.size() == 1
+            ? 0
+            : correction.piece_of_anchor[Nearest(correction.anchors, 0.5 * (lo + hi))];
     ResampleLeaf(lo, hi, it->getLogOdds(), correction.transforms[piece], inverses[piece],
                  abs_rotations[piece], *out);
   }

@@ -53,9 +53,10 @@ struct PiecewiseCorrection {
 // Cuts `built` and `now` into pieces of `vertices_per_piece` consecutive vertices (the last
 // one takes the remainder when it would be shorter than half a piece) and estimates each
 // piece's rigid correction. nullopt as EstimateRigidCorrection.
-std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(
-    const std::map<int64_t, Pose>& built, const std::map<int64_t, Pose>& now,
-    int vertices_per_piece, double lever_arm);
+std::optional<PiecewiseCorrection> EstimatePiecewiseCorrection(const std::map<int64_t, Pose>& built,
+                                                               const std::map<int64_t, Pose>& now,
+                                                               int vertices_per_piece,
+                                                               double lever_arm);
 
 // `source` resampled through the correction: each source leaf moves with the piece nearest
 // to its centre, and each voxel of the result takes the value of the leaf that contains

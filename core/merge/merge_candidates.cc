@@ -201,7 +201,9 @@ StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
     diagnostics->candidates_queried += k.candidates_queried;
     diagnostics->registrations_attempted += k.tally.attempted;
     diagnostics->registrations_accepted += k.tally.accepted;
-    for (const auto& [name, count] : k.tally.failures) diagnostics->registration_failures[name] += count;
+    for (const auto& [name, count] : k.tally.failures) {
+      diagnostics->registration_failures[name] += count;
+    }
     if (k.edge) edges.push_back(std::move(*k.edge));
   }
   if (progress) progress("registration", 1.0);

@@ -73,7 +73,9 @@ Status HoldOldSessions(const std::vector<std::string>& sessions, const MapState&
   if (active <= 0) return Status::Ok();
   std::vector<int> map_frame;
   for (size_t i = 0; i < previous.sessions.size(); ++i) {
-    if (!previous.disconnected.count(previous.sessions[i])) map_frame.push_back(static_cast<int>(i));
+    if (!previous.disconnected.count(previous.sessions[i])) {
+      map_frame.push_back(static_cast<int>(i));
+    }
   }
   for (size_t k = 0; k + active < map_frame.size(); ++k) {
     if (sessions[map_frame[k]] != previous.sessions[map_frame[k]]) {

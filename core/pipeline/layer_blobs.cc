@@ -41,7 +41,8 @@ StatusOr<SettledSessions> DeserializeSettledSessions(std::string_view bytes) {
   }
   for (uint64_t i = 0; i < count; ++i) {
     uint32_t size = 0;
-    if (!in.Get(&size) || size > in.remaining()) return DataLoss("a settled session id is cut short");
+    if (!in.Get(&size) || size > in.remaining())
+      return DataLoss("a settled session id is cut short");
     std::string& id = settled.ids.emplace_back(size, '\0');
     in.GetBytes(id.data(), size);
   }
@@ -113,7 +114,8 @@ std::map<std::string, std::string> LayerBlobs(const MapLayers& layers) {
   if (layers.elevation) blobs[kElevationBlob] = terrain::SerializeElevationMap(*layers.elevation);
   if (layers.roadmap) blobs[kRoadmapBlob] = layers.roadmap->Serialize();
   if (layers.settled) blobs[kSettledOctreeBlob] = change::SerializeOctree(*layers.settled);
-  if (layers.lifelong) blobs[kSettledSessionsBlob] = SerializeSettledSessions(layers.settled_sessions);
+  if (layers.lifelong)
+    blobs[kSettledSessionsBlob] = SerializeSettledSessions(layers.settled_sessions);
   return blobs;
 }
 

@@ -36,7 +36,8 @@ double Displacement(const MapState& before, const MapState& after, const std::st
     auto old = old_poses.find(vertex);
     if (old == old_poses.end()) continue;
     const double shift = (pose.translation - old->second.translation).norm();
-    worst = std::max(worst, shift + pose.rotation.angularDistance(old->second.rotation) * lever_arm);
+    worst =
+        std::max(worst, shift + pose.rotation.angularDistance(old->second.rotation) * lever_arm);
   }
   return worst;
 }
@@ -62,8 +63,8 @@ uint64_t PoseDigest(const MapState& state, const std::vector<std::string>& ids) 
 namespace {
 
 // Every vertex label of the sessions in the map frame.
-StatusOr<std::map<MapVertexKey, std::string>> LoadLabels(
-    SessionStore& store, const MapState& state) {
+StatusOr<std::map<MapVertexKey, std::string>> LoadLabels(SessionStore& store,
+                                                         const MapState& state) {
   std::map<MapVertexKey, std::string> labels;
   for (const std::string& id : state.sessions) {
     if (!InMapFrame(state, id)) continue;
@@ -86,7 +87,7 @@ MapState MapFrameOnly(const MapState& state) {
 }  // namespace
 
 std::vector<terrain::LabelledPlace> PlacesOf(const std::vector<terrain::PlaceCluster>& clusters,
-                                    const MapState& state) {
+                                             const MapState& state) {
   std::vector<terrain::LabelledPlace> places;
   for (const terrain::PlaceCluster& c : clusters) {
     if (c.label.empty()) continue;
@@ -145,7 +146,8 @@ std::vector<std::vector<Eigen::Vector2d>> WalkedLines(const MapState& state) {
   for (const std::string& id : state.sessions) {
     if (!InMapFrame(state, id)) continue;
     std::vector<Eigen::Vector2d>& line = lines.emplace_back();
-    for (const auto& [vertex, pose] : SessionPoses(state, id)) line.push_back(pose.translation.head<2>());
+    for (const auto& [vertex, pose] : SessionPoses(state, id))
+      line.push_back(pose.translation.head<2>());
   }
   return lines;
 }
@@ -169,8 +171,8 @@ planning::NavigationGrid NavigationFor(const terrain::ElevationMap& elevation,
 }
 
 StatusOr<std::shared_ptr<const planning::Roadmap>> ComputeRoadmap(
-    const terrain::ElevationMap& elevation, const octomap::OcTree& lifelong,
-    const MapState& state, const planning::Roadmap* previous, const std::vector<planning::Region>& regions,
+    const terrain::ElevationMap& elevation, const octomap::OcTree& lifelong, const MapState& state,
+    const planning::Roadmap* previous, const std::vector<planning::Region>& regions,
     const planning::PlannerOptions& options, bool* repaired) {
   *repaired = false;
   if (elevation.grid.cell_count() == 0) return std::shared_ptr<const planning::Roadmap>();

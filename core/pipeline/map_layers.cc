@@ -73,7 +73,8 @@ Status MapLayerBuilder::PlaceAtOnce(SessionStore& store, const MapState& head, c
                                     const std::vector<std::string>& moved) {
   const SettledSessions& before = head_.settled_sessions;
   const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, settled_ids);
-  const bool refold = !leads_up || !moved.empty() || (head_.lifelong == nullptr && head.version > 0);
+  const bool refold =
+      !leads_up || !moved.empty() || (head_.lifelong == nullptr && head.version > 0);
   std::vector<std::string> ids(settled_ids.begin() + (leads_up ? before.ids.size() : 0),
                                settled_ids.end());
   if (refold) ids.insert(ids.end(), active_ids.begin(), active_ids.end());
@@ -96,9 +97,10 @@ Status MapLayerBuilder::Settle(SessionStore& store, const MapState& next,
   const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, settled_ids);
   report.settled_rebuilt = !leads_up;
   if (!leads_up) {
-    spdlog::info("the settled part of the map does not lead up to version {}: folding it again "
-                 "over {} sessions",
-                 next.version, settled_ids.size());
+    spdlog::info(
+        "the settled part of the map does not lead up to version {}: folding it again "
+        "over {} sessions",
+        next.version, settled_ids.size());
   }
   std::shared_ptr<const octomap::OcTree> settled = leads_up ? head_.settled : nullptr;
   for (size_t i = leads_up ? before.ids.size() : 0; i < settled_ids.size(); ++i) {
@@ -150,7 +152,8 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
   start = Clock::now();
   EXOMAP_RETURN_IF_ERROR(Settle(store, next, settled_ids, layers, r));
   r.seconds_settle = SecondsSince(start);
-  r.replayed = r.settled_rebuilt || !r.moved.empty() || (head_.lifelong == nullptr && head.version > 0);
+  r.replayed =
+      r.settled_rebuilt || !r.moved.empty() || (head_.lifelong == nullptr && head.version > 0);
 
   // The lifelong map: the new session folded onto head's, or the active sessions re-folded
   // onto the settled layer when the fold before the new session changed.
@@ -164,7 +167,8 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
   r.seconds_octree += SecondsSince(start);
   start = Clock::now();
   StatusOr<change::ChangeResult> changes = [&]() -> StatusOr<change::ChangeResult> {
-    if (!r.replayed) return change::DetectChanges(head_.lifelong.get(), *trees.back(), options_.change);
+    if (!r.replayed)
+      return change::DetectChanges(head_.lifelong.get(), *trees.back(), options_.change);
     std::vector<const octomap::OcTree*> raw;
     for (const auto& t : trees) raw.push_back(t.get());
     return change::ReplayLifelong(layers.settled.get(), raw, options_.change);
@@ -191,8 +195,8 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
     boxes.push_back(TreeBox(**tree, grown));
     regions.push_back(TreeRegion(**tree, grown));
   }
-  const bool incremental = head_.elevation != nullptr && !r.settled_rebuilt &&
-                           !(options_.full_replay && r.replayed);
+  const bool incremental =
+      head_.elevation != nullptr && !r.settled_rebuilt && !(options_.full_replay && r.replayed);
   if (incremental) r.changed_regions = regions;
 
   start = Clock::now();

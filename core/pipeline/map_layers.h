@@ -78,13 +78,13 @@ struct MapLayers {
 
 // What one merge's layer update did, for logs and benchmarks.
 struct LayerUpdateReport {
-  bool replayed = false;              // active sessions moved: lifelong map re-folded
-  bool settled_rebuilt = false;       // the settled layer was folded again from nothing
-  std::vector<std::string> moved;     // the sessions that moved beyond the tolerance
-  size_t sessions_folded = 0;         // DetectChanges steps this update ran
+  bool replayed = false;           // active sessions moved: lifelong map re-folded
+  bool settled_rebuilt = false;    // the settled layer was folded again from nothing
+  std::vector<std::string> moved;  // the sessions that moved beyond the tolerance
+  size_t sessions_folded = 0;      // DetectChanges steps this update ran
   size_t removed_voxels = 0, added_voxels = 0;
-  bool roadmap_repaired = false;      // false: built anew
-  SessionMapCounters octrees;         // how the session octrees were obtained
+  bool roadmap_repaired = false;  // false: built anew
+  SessionMapCounters octrees;     // how the session octrees were obtained
   double seconds_octree = 0, seconds_settle = 0, seconds_change = 0, seconds_terrain = 0,
          seconds_roadmap = 0;
   // x-y boxes where cells may have changed (empty: everything).

@@ -94,10 +94,10 @@ StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::strin
     counters->seconds_resample += SecondsSince(start);
     return placed;
   }
-  spdlog::info("session {} bent by {:.3f} m since its submap was cast (tolerance {:.3f} m): "
-               "casting its rays again",
-               session_id, correction ? correction->worst_residual : -1.0,
-               options_.bend_tolerance.distance);
+  spdlog::info(
+      "session {} bent by {:.3f} m since its submap was cast (tolerance {:.3f} m): "
+      "casting its rays again",
+      session_id, correction ? correction->worst_residual : -1.0, options_.bend_tolerance.distance);
   return BuildAndStore(store, session_id, poses, counters);
 }
 

@@ -4,8 +4,9 @@
 // stored (SessionStore::PutSubmap); asked for other poses, it is resampled through the
 // piecewise-rigid correction between the two (core/change/submap_placement.h: a rigid
 // correction for every few consecutive vertices) when every piece's correction explains its
-// vertices within a tolerance, and built again from its rays (and stored again) otherwise. Placed octrees are kept in a least-recently-used cache
-// bounded in bytes. Not thread-safe: the merge worker owns it.
+// vertices within a tolerance, and built again from its rays (and stored again) otherwise. Placed
+// octrees are kept in a least-recently-used cache bounded in bytes. Not thread-safe: the merge
+// worker owns it.
 
 #include <cstdint>
 #include <list>
@@ -26,7 +27,7 @@ struct SessionMapsOptions {
   // vertices within this (translation + angle × lever arm), and rebuilt from its rays
   // otherwise. One voxel at the end of a 5 m ray.
   change::MoveTolerance bend_tolerance{0.05, 5.0};
-  int vertices_per_piece = 5;  // consecutive vertices that move as one rigid piece
+  int vertices_per_piece = 5;         // consecutive vertices that move as one rigid piece
   int64_t cache_bytes = 256ll << 20;  // placed octrees kept in memory
   // Benchmark baseline only: always cast the rays again, never resample (the cost before
   // submaps existed).
@@ -36,9 +37,9 @@ struct SessionMapsOptions {
 // What the octrees asked for since the last TakeCounters.
 struct SessionMapCounters {
   int cache_hits = 0;
-  int resampled = 0;       // re-placed by a rigid correction
-  int built = 0;           // rays cast (first merge, bent beyond the tolerance, baseline)
-  int loaded = 0;          // stored submaps read
+  int resampled = 0;  // re-placed by a rigid correction
+  int built = 0;      // rays cast (first merge, bent beyond the tolerance, baseline)
+  int loaded = 0;     // stored submaps read
   double seconds_build = 0, seconds_resample = 0, seconds_load = 0;
 };
 

@@ -204,7 +204,8 @@ int PoseGraph::SetPoses(const std::map<VertexKey, Pose>& poses) {
     // Unit quaternions are kept bit for bit, as in AddVertex: a session held constant must
     // come back with exactly the poses it went in with (settled layers compare them).
     const double norm = pose.rotation.norm();
-    const Eigen::Quaterniond q = std::abs(norm - 1.0) > 1e-12 ? pose.rotation.normalized() : pose.rotation;
+    const Eigen::Quaterniond q =
+        std::abs(norm - 1.0) > 1e-12 ? pose.rotation.normalized() : pose.rotation;
     for (int i = 0; i < 3; ++i) node.t[i] = pose.translation[i];
     for (int i = 0; i < 4; ++i) node.q[i] = q.coeffs()[i];
     ++replaced;

@@ -12,11 +12,14 @@
 
 #include "core/change/octree_voxels.h"
 #include "tests/core/change/box_scene.h"
+#include "tests/core/change/octree_compare.h"
 
 namespace exomap::core::change {
 namespace {
 
 using testing::Crate;
+using testing::FractionWithinOneVoxel;
+using testing::OccupiedKeys;
 using testing::Room;
 using testing::ScanBoxes;
 
@@ -38,7 +41,8 @@ std::vector<PlacedScan> Moved(const std::vector<PlacedScan>& scans, const Eigen:
   for (const PlacedScan& scan : scans) {
     PlacedScan& m = moved.emplace_back();
     m.origin = T * scan.origin;
-    for (const Eigen::Vector3f& p : scan.points) m.points.push_back((T * p.cast<double>()).cast<float>());
+    for (const Eigen::Vector3f& p : scan.points)
+      m.points.push_back((T * p.cast<double>()).cast<float>());
   }
   return moved;
 }
@@ -47,26 +51,6 @@ std::unique_ptr<octomap::OcTree> Build(const std::vector<PlacedScan>& scans) {
   auto tree = BuildSessionOctree(scans, {});
   EXPECT_TRUE(tree.ok());
   return std::move(tree).value();
-}
-
-octomap::KeySet OccupiedKeys(const octomap::OcTree& tree) {
-  octomap::KeySet keys;
-  ForEachOccupiedVoxel(tree, [&](const octomap::OcTreeKey& k) { keys.insert(k); });
-  return keys;
-}
-
-// The fraction of `keys` with a key of `other` within one voxel (Chebyshev).
-double FractionWithinOneVoxel(const octomap::KeySet& keys, const octomap::KeySet& other) {
-  size_t near = 0;
-  for (const octomap::OcTreeKey& k : keys) {
-    bool found = false;
-    for (int dx = -1; dx <= 1 && !found; ++dx)
-      for (int dy = -1; dy <= 1 && !found; ++dy)
-        for (int dz = -1; dz <= 1 && !found; ++dz)
-          found = other.count(octomap::OcTreeKey(k[0] + dx, k[1] + dy, k[2] + dz)) > 0;
-    near += found;
-  }
-  return keys.empty() ? 1.0 : double(near) / keys.size();
 }
 
 size_t KnownLeafVoxels(const octomap::OcTree& tree) {
@@ -82,7 +66,8 @@ TEST(TransformOctreeTest, WholeVoxelShiftMovesEveryVoxelExactly) {
   const Eigen::Isometry3d T(Eigen::Translation3d(0.10, -0.05, 0.0));  // 2 and -1 voxels
   const auto moved = TransformOctree(*source, T);
   std::set<std::array<int, 3>> expected, got;
-  for (const octomap::OcTreeKey& k : OccupiedKeys(*source)) expected.insert({k[0] + 2, k[1] - 1, k[2]});
+  for (const octomap::OcTreeKey& k : OccupiedKeys(*source))
+    expected.insert({k[0] + 2, k[1] - 1, k[2]});
   for (const octomap::OcTreeKey& k : OccupiedKeys(*moved)) got.insert({k[0], k[1], k[2]});
   EXPECT_EQ(got, expected);
   EXPECT_EQ(KnownLeafVoxels(*moved), KnownLeafVoxels(*source)) << "free space moves too";

@@ -12,12 +12,15 @@
 #include "core/store/cloud_blob.h"
 #include "storage/sqlite_store.h"
 #include "tests/core/change/box_scene.h"
+#include "tests/core/change/octree_compare.h"
 #include "tests/storage/store_test_util.h"
 
 namespace exomap::core::pipeline {
 namespace {
 
 namespace scene = change::testing;
+using change::testing::FractionWithinOneVoxel;
+using change::testing::OccupiedKeys;
 
 constexpr int kSessions = 7;
 constexpr int kActive = 2;
@@ -89,16 +92,11 @@ std::vector<MapState> MergeStates(const std::vector<Session>& walks) {
       }
     }
     state.sessions.push_back(walks[k].header.id);
-    for (const Vertex& v : walks[k].header.vertices) state.poses[{walks[k].header.id, v.id}] = v.T_m_b;
+    for (const Vertex& v : walks[k].header.vertices)
+      state.poses[{walks[k].header.id, v.id}] = v.T_m_b;
     states.push_back(state);
   }
   return states;
-}
-
-octomap::KeySet OccupiedKeys(const octomap::OcTree& tree) {
-  octomap::KeySet keys;
-  change::ForEachOccupiedVoxel(tree, [&](const octomap::OcTreeKey& k) { keys.insert(k); });
-  return keys;
 }
 
 // Occupied voxels of `tree` whose centres lie in `box` grown by a voxel.
@@ -110,19 +108,6 @@ size_t OccupiedIn(const octomap::OcTree& tree, const scene::Box& box) {
     n += grown.contains(Eigen::Vector3d(c.x(), c.y(), c.z()));
   });
   return n;
-}
-
-double FractionWithinOneVoxel(const octomap::KeySet& keys, const octomap::KeySet& other) {
-  size_t near = 0;
-  for (const octomap::OcTreeKey& k : keys) {
-    bool found = false;
-    for (int dx = -1; dx <= 1 && !found; ++dx)
-      for (int dy = -1; dy <= 1 && !found; ++dy)
-        for (int dz = -1; dz <= 1 && !found; ++dz)
-          found = other.count(octomap::OcTreeKey(k[0] + dx, k[1] + dy, k[2] + dz)) > 0;
-    near += found;
-  }
-  return keys.empty() ? 1.0 : double(near) / keys.size();
 }
 
 class MapLayersTest : public ::testing::Test {
@@ -190,7 +175,8 @@ TEST_F(MapLayersTest, SettledFoldEqualsTheFullFoldAtTheSamePoses) {
   const change::ChangeResult full = FullFold();
   const MapLayers& layers = builder.head();
   ASSERT_TRUE(layers.lifelong && layers.removed && layers.settled);
-  const octomap::KeySet ours = OccupiedKeys(*layers.lifelong), theirs = OccupiedKeys(*full.lifelong);
+  const octomap::KeySet ours = OccupiedKeys(*layers.lifelong),
+                        theirs = OccupiedKeys(*full.lifelong);
   EXPECT_GT(FractionWithinOneVoxel(ours, theirs), 0.99);
   EXPECT_GT(FractionWithinOneVoxel(theirs, ours), 0.99);
   // Resampling keeps a surface within a voxel but not voxel for voxel: on this scene each
@@ -240,7 +226,8 @@ TEST_F(MapLayersTest, TheFullReplayBaselineGivesTheSameMap) {
     full.Accept(std::move(layers).value());
   }
   EXPECT_EQ(reports.back().sessions_folded, size_t{kSessions}) << "the baseline folds everything";
-  const octomap::KeySet a = OccupiedKeys(*ours.head().lifelong), b = OccupiedKeys(*full.head().lifelong);
+  const octomap::KeySet a = OccupiedKeys(*ours.head().lifelong),
+                        b = OccupiedKeys(*full.head().lifelong);
   EXPECT_GT(FractionWithinOneVoxel(a, b), 0.99);
   EXPECT_GT(FractionWithinOneVoxel(b, a), 0.99);
 }
@@ -255,7 +242,8 @@ TEST_F(MapLayersTest, AReloadedBuilderContinuesByteForByte) {
   auto store = storage::SqliteStore::Open(other.File("exomap.db"));
   ASSERT_TRUE(store.ok());
   store_ = std::move(store).value();
-  for (int k = 0; k < kSessions; ++k) ASSERT_TRUE(store_->PutSession(walks_[k], "d" + std::to_string(k)).ok());
+  for (int k = 0; k < kSessions; ++k)
+    ASSERT_TRUE(store_->PutSession(walks_[k], "d" + std::to_string(k)).ok());
   MapLayerBuilder first(options_);
   Merge(first, 0, 4);
   auto loaded = LoadLayers(*store_, *store_, states_[3], options_);
@@ -280,7 +268,8 @@ TEST_F(MapLayersTest, WorkersDoNotChangeTheLayers) {
     ASSERT_TRUE(layers.ok());
     three.Accept(std::move(layers).value());
   }
-  EXPECT_EQ(change::SerializeOctree(*three.head().lifelong), change::SerializeOctree(*one.head().lifelong));
+  EXPECT_EQ(change::SerializeOctree(*three.head().lifelong),
+            change::SerializeOctree(*one.head().lifelong));
 }
 
 TEST_F(MapLayersTest, ABentSessionIsCastAgainAndTheCacheStaysWithinItsBound) {

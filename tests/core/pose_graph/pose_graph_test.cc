@@ -99,7 +99,8 @@ TEST(PoseGraphTest, WarmStartedConstantSessionStaysBitIdentical) {
   std::map<VertexKey, Pose> previous;
   for (const Vertex& v : a.vertices) {
     Pose p = v.T_m_b;
-    p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * v.id + 0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+    const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 3).normalized();
+    p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * v.id + 0.3, axis));
     p.translation += Eigen::Vector3d(0.1, -0.2, 0.3);
     previous[{0, v.id}] = p;
   }
