@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+
 #include "server/snapshot_loader.h"
 
 namespace exomap::server {
@@ -21,18 +23,27 @@ MergeProgressEvent Event(const std::string& id, const std::string& stage, double
   return e;
 }
 
-// One line a merge: what the layer update did and how long each stage took.
-void LogLayerUpdate(int64_t version, const pipeline::LayerUpdateReport& r, int64_t cached_bytes) {
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// One line a merge: what the layer update did and how long each stage took, with the
+// features computed before the merge and the commit around it.
+void LogLayerUpdate(int64_t version, const pipeline::LayerUpdateReport& r, int64_t cached_bytes,
+                    double seconds_features, double seconds_commit) {
   spdlog::info(
       "map layers of version {}: {} removed / {} added voxels, {} sessions folded{}{}, "
-      "octree {:.2f} s, settle {:.2f} s, change {:.2f} s, terrain {:.2f} s, roadmap {:.2f} s ({}); "
-      "session octrees: {} cached, {} resampled, {} built from rays, cache {:.0f} MB",
+      "octree {:.2f} s, settle {:.2f} s, change {:.2f} s, terrain {:.2f} s, roadmap {:.2f} s ({}), "
+      "features {:.2f} s, commit {:.2f} s; session octrees: {} cached, {} resampled, {} built "
+      "from rays, cache {:.0f} MB",
       version, r.removed_voxels, r.added_voxels, r.sessions_folded,
       r.replayed ? " (active sessions moved: re-folded)" : "",
       r.settled_rebuilt ? " (settled part folded again)" : "", r.seconds_octree, r.seconds_settle,
       r.seconds_change, r.seconds_terrain, r.seconds_roadmap,
-      r.roadmap_repaired ? "repaired" : "built", r.octrees.cache_hits, r.octrees.resampled,
-      r.octrees.built, cached_bytes / 1e6);
+      r.roadmap_repaired ? "repaired" : "built", seconds_features, seconds_commit,
+      r.octrees.cache_hits, r.octrees.resampled, r.octrees.built, cached_bytes / 1e6);
 }
 
 bool MergeEnded(SessionState s) {
@@ -152,9 +163,11 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
   if (cancelled) return;
 
   publish("commit", 0);
+  const Clock::time_point commit_start = Clock::now();
   core::Status committed = maps_->CommitVersion(result->state, session_id, result->session_state,
                                                 result->session_reason, pipeline::LayerBlobs(*layers));
   if (!committed.ok()) return Reject(session_id, "cannot commit: " + committed.message(), board);
+  const double seconds_commit = SecondsSince(commit_start);
   for (const std::string& linked : result->linked_sessions) {
     core::Status s = store_->SetSessionState(linked, SessionState::kMerged, "");
     if (!s.ok()) spdlog::error("cannot mark {} merged: {}", linked, s.message());
@@ -165,7 +178,8 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
   head_ = result->state;
   layers_.Accept(std::move(layers).value());
   PublishHead("merged", session_id, layer_report.changed_regions);
-  LogLayerUpdate(head_.version, layer_report, layers_.cached_bytes());
+  LogLayerUpdate(head_.version, layer_report, layers_.cached_bytes(), features->seconds,
+                 seconds_commit);
   spdlog::info(
       "session {} {} into map version {}: {} keyframes, {} candidates, {}/{} registrations "
       "accepted, {} inter-session edges, optimisation {:.3f} s, total {:.2f} s",
