@@ -28,7 +28,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(ZLIB REQUIRED)
 
-# OMPL's CMake config defines no imported target (PITFALLS.md): wrap it.
+# OMPL's CMake config defines no imported target (docs/operations.md, "Building"): wrap it.
 add_library(exomap_ompl INTERFACE)
 target_include_directories(exomap_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(exomap_ompl INTERFACE ${OMPL_LIBRARIES})

@@ -1,7 +1,7 @@
 #pragma once
 // The lifelong map's pose state after a merge: which sessions are in it, every merged
 // vertex's optimised pose in the map frame, and the inter-session edges that link them.
-// The map frame is the first merged session's own frame (DESIGN.md).
+// The map frame is the first merged session's own frame (docs/architecture.md, "Data model").
 
 #include <cstdint>
 #include <map>

@@ -1,5 +1,5 @@
 #pragma once
-// The session model: what one walk of the exoskeleton produces (DESIGN.md, "Data model").
+// The session model: what one walk of the exoskeleton produces (docs/architecture.md, "Data model").
 // Plain data, shared by the bundle reader, the store and the server.
 
 #include <Eigen/Core>
@@ -86,7 +86,7 @@ struct Session {
   std::vector<Keyframe> keyframes;
 };
 
-// Lifecycle of a stored session (DESIGN.md).
+// Lifecycle of a stored session (docs/architecture.md, "Data model").
 enum class SessionState { kReceived, kMerging, kMerged, kRejected, kRolledBack, kDisconnected };
 
 // Returns "received", "merging", "merged", "rejected", "rolled_back" or "disconnected".

@@ -1,6 +1,6 @@
 #pragma once
 // The map-version interface core/ declares and storage/ implements: every merge commits a
-// new version of the map; `head` names the version queries use (DESIGN.md, "map_version").
+// new version of the map; `head` names the version queries use (docs/architecture.md, "Data model").
 
 #include <cstdint>
 #include <map>

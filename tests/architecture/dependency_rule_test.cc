@@ -1,5 +1,5 @@
-// The layering of DESIGN.md: core/ never includes gRPC, protobuf or SQLite; storage/ never
-// includes gRPC or protobuf. Scans every source file's #include lines.
+// The layering of docs/architecture.md: core/ never includes gRPC, protobuf or SQLite;
+// storage/ never includes gRPC or protobuf. Scans every source file's #include lines.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
