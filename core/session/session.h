@@ -1,5 +1,6 @@
 #pragma once
-// The session model: what one walk of the exoskeleton produces (docs/architecture.md, "Data model").
+// The session model: what one walk of the exoskeleton produces
+// (docs/architecture.md, "Data model").
 // Plain data, shared by the bundle reader, the store and the server.
 
 #include <Eigen/Core>

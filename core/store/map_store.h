@@ -1,6 +1,7 @@
 #pragma once
 // The map-version interface core/ declares and storage/ implements: every merge commits a
-// new version of the map; `head` names the version queries use (docs/architecture.md, "Data model").
+// new version of the map; `head` names the version queries use
+// (docs/architecture.md, "Data model").
 
 #include <cstdint>
 #include <map>

@@ -1,5 +1,6 @@
 #pragma once
-// The store interface core/ declares and storage/ implements (docs/architecture.md, "Parts and the dependency rule").
+// The store interface core/ declares and storage/ implements (docs/architecture.md,
+// "Parts and the dependency rule").
 // Heavy data (images, clouds, features) lives in blobs, loaded only when asked for.
 
 #include <cstdint>
