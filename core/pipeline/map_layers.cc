@@ -67,18 +67,30 @@ StatusOr<std::shared_ptr<const octomap::OcTree>> MapLayerBuilder::OctreeOf(
   return session_maps_.At(store, session_id, SessionPoses(state, session_id));
 }
 
-Status MapLayerBuilder::PlaceAtOnce(SessionStore& store, const MapState& head, const MapState& next,
-                                    const std::vector<std::string>& settled_ids,
-                                    const std::vector<std::string>& active_ids,
-                                    const std::vector<std::string>& moved) {
+MapLayerBuilder::FoldPlan MapLayerBuilder::PlanFold(const MapState& head, const MapState& next,
+                                                    const std::string& session_id) const {
+  const std::vector<std::string> map_frame = MapFrameSessions(next);
+  const size_t active = options_.active_sessions > 0 && !options_.full_replay
+                            ? static_cast<size_t>(options_.active_sessions)
+                            : map_frame.size();
+  const size_t settled_count = map_frame.size() > active ? map_frame.size() - active : 0;
+  FoldPlan plan;
+  plan.settled_ids.assign(map_frame.begin(), map_frame.begin() + settled_count);
+  plan.active_ids.assign(map_frame.begin() + settled_count, map_frame.end());
+  plan.moved = MovedSessions(head, next, session_id, options_.move_tolerance);
   const SettledSessions& before = head_.settled_sessions;
-  const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, settled_ids);
-  const bool refold =
-      !leads_up || !moved.empty() || (head_.lifelong == nullptr && head.version > 0);
-  std::vector<std::string> ids(settled_ids.begin() + (leads_up ? before.ids.size() : 0),
-                               settled_ids.end());
-  if (refold) ids.insert(ids.end(), active_ids.begin(), active_ids.end());
-  ids.push_back(active_ids.back());  // the merged session
+  const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, plan.settled_ids);
+  plan.settle_from = leads_up ? before.ids.size() : 0;
+  plan.settled_rebuilt = !leads_up;
+  plan.refold = !leads_up || !plan.moved.empty() || (head_.lifelong == nullptr && head.version > 0);
+  return plan;
+}
+
+Status MapLayerBuilder::PlaceAtOnce(SessionStore& store, const MapState& next,
+                                    const FoldPlan& plan) {
+  std::vector<std::string> ids(plan.settled_ids.begin() + plan.settle_from, plan.settled_ids.end());
+  if (plan.refold) ids.insert(ids.end(), plan.active_ids.begin(), plan.active_ids.end());
+  ids.push_back(plan.active_ids.back());  // the merged session
   std::set<std::string> seen;
   std::vector<SessionAt> wanted;
   for (const std::string& id : ids) {
@@ -90,20 +102,17 @@ Status MapLayerBuilder::PlaceAtOnce(SessionStore& store, const MapState& head, c
   return Status::Ok();
 }
 
-Status MapLayerBuilder::Settle(SessionStore& store, const MapState& next,
-                               const std::vector<std::string>& settled_ids, MapLayers& layers,
-                               LayerUpdateReport& report) {
-  const SettledSessions& before = head_.settled_sessions;
-  const bool leads_up = LeadsUp(before, head_.settled != nullptr, next, settled_ids);
-  report.settled_rebuilt = !leads_up;
-  if (!leads_up) {
+Status MapLayerBuilder::Settle(SessionStore& store, const MapState& next, const FoldPlan& plan,
+                               MapLayers& layers, LayerUpdateReport& report) {
+  const std::vector<std::string>& settled_ids = plan.settled_ids;
+  if (plan.settled_rebuilt) {
     spdlog::info(
         "the settled part of the map does not lead up to version {}: folding it again "
         "over {} sessions",
         next.version, settled_ids.size());
   }
-  std::shared_ptr<const octomap::OcTree> settled = leads_up ? head_.settled : nullptr;
-  for (size_t i = leads_up ? before.ids.size() : 0; i < settled_ids.size(); ++i) {
+  std::shared_ptr<const octomap::OcTree> settled = plan.settled_rebuilt ? nullptr : head_.settled;
+  for (size_t i = plan.settle_from; i < settled_ids.size(); ++i) {
     auto tree = OctreeOf(store, next, settled_ids[i]);
     if (!tree.ok()) return tree.status();
     auto step = change::DetectChanges(settled.get(), **tree, options_.change);
@@ -136,24 +145,18 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
   layers.places = PlacesOf(*clusters, next);
   if (!InMapFrame(next, session_id)) return layers;  // disconnected: the map is unchanged
 
-  // Settled sessions: the map-frame ones older than the active window.
-  const std::vector<std::string> map_frame = MapFrameSessions(next);
-  const size_t active = options_.active_sessions > 0 && !options_.full_replay
-                            ? static_cast<size_t>(options_.active_sessions)
-                            : map_frame.size();
-  const size_t settled_count = map_frame.size() > active ? map_frame.size() - active : 0;
-  const std::vector<std::string> settled_ids(map_frame.begin(), map_frame.begin() + settled_count);
-  const std::vector<std::string> active_ids(map_frame.begin() + settled_count, map_frame.end());
-
-  r.moved = MovedSessions(head, next, session_id, options_.move_tolerance);
+  // Which sessions settle, which are folded again, and what moved.
+  const FoldPlan plan = PlanFold(head, next, session_id);
+  const std::vector<std::string>& active_ids = plan.active_ids;
+  r.moved = plan.moved;
+  r.settled_rebuilt = plan.settled_rebuilt;
+  r.replayed = plan.refold;
   Clock::time_point start = Clock::now();
-  EXOMAP_RETURN_IF_ERROR(PlaceAtOnce(store, head, next, settled_ids, active_ids, r.moved));
+  EXOMAP_RETURN_IF_ERROR(PlaceAtOnce(store, next, plan));
   r.seconds_octree = SecondsSince(start);
   start = Clock::now();
-  EXOMAP_RETURN_IF_ERROR(Settle(store, next, settled_ids, layers, r));
+  EXOMAP_RETURN_IF_ERROR(Settle(store, next, plan, layers, r));
   r.seconds_settle = SecondsSince(start);
-  r.replayed =
-      r.settled_rebuilt || !r.moved.empty() || (head_.lifelong == nullptr && head.version > 0);
 
   // The lifelong map: the new session folded onto head's, or the active sessions re-folded
   // onto the settled layer when the fold before the new session changed.

@@ -115,18 +115,25 @@ class MapLayerBuilder {
   int64_t cached_bytes() const { return session_maps_.cached_bytes(); }
 
  private:
+  // What one update folds, decided once from head, next and the settled layer.
+  struct FoldPlan {
+    std::vector<std::string> settled_ids;  // map-frame sessions older than the active window
+    std::vector<std::string> active_ids;   // the newest ones, the merged session last
+    std::vector<std::string> moved;        // sessions whose place in the fold changed
+    size_t settle_from = 0;                // settled_ids before it are in head's layer
+    bool settled_rebuilt = false;          // head's settled layer does not lead up to next
+    bool refold = false;                   // the active sessions are folded again
+  };
+  FoldPlan PlanFold(const MapState& head, const MapState& next,
+                    const std::string& session_id) const;
   // The settled layer for `next`: head's extended by the sessions that left the active
   // window, or folded again from nothing when head's does not lead up to it.
-  Status Settle(SessionStore& store, const MapState& next,
-                const std::vector<std::string>& settled_ids, MapLayers& layers,
+  Status Settle(SessionStore& store, const MapState& next, const FoldPlan& plan, MapLayers& layers,
                 LayerUpdateReport& report);
   // Places, on the workers, the octrees this update will fold (into placed_): the sessions
   // to settle, the merged one, and the active ones when the fold is redone (moved are among
   // them).
-  Status PlaceAtOnce(SessionStore& store, const MapState& head, const MapState& next,
-                     const std::vector<std::string>& settled_ids,
-                     const std::vector<std::string>& active_ids,
-                     const std::vector<std::string>& moved);
+  Status PlaceAtOnce(SessionStore& store, const MapState& next, const FoldPlan& plan);
   StatusOr<std::shared_ptr<const octomap::OcTree>> OctreeOf(SessionStore& store,
                                                             const MapState& state,
                                                             const std::string& session_id);
