@@ -1,0 +1,16 @@
+# exomap_import: reading real recordings (ROS 2 bags, TUM RGB-D, EuRoC, any SLAM's
+# keyframes) and writing them as session bundles (docs/recordings.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+
+add_library(exomap_import STATIC
+  bag_reader.cc
+  cdr_reader.cc
+  db3_reader.cc
+  mcap_decompress.cc
+  mcap_reader.cc
+  ros_messages.cc
+)
+target_link_libraries(exomap_import PUBLIC exomap_core exomap_client
+  PRIVATE SQLite::SQLite3 ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4 yaml-cpp)

@@ -1,0 +1,56 @@
+#pragma once
+// Pieces of the MCAP reader (import/mcap_reader.cc) exposed for tests: the record layer.
+// MCAP (mcap.dev spec): magic "\x89MCAP0\r\n", then records of opcode (uint8), length
+// (uint64 LE) and body; little-endian integers, strings and byte arrays with a uint32 length
+// (a chunk's records with a uint64 one). Chunks hold records compressed with "" (none),
+// "zstd" or "lz4" (LZ4 frame format).
+
+#include <cstdint>
+#include <string>
+
+#include "core/common/status.h"
+
+namespace exomap::import::mcap {
+
+inline constexpr char kMagic[] = "\x89MCAP0\r\n";
+inline constexpr size_t kMagicSize = 8;
+
+enum Opcode : uint8_t {
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kStatistics = 0x0B,
+  kDataEnd = 0x0F,
+};
+
+// Little-endian fields of one record body; a read past the end sets ok() to false.
+class Cursor {
+ public:
+  Cursor(const char* data, size_t size) : data_(data), size_(size) {}
+  uint8_t U8();
+  uint16_t U16();
+  uint32_t U32();
+  uint64_t U64();
+  std::string String();           // uint32 length, then bytes
+  std::string Bytes(uint64_t n);  // n bytes
+  std::string Rest();             // everything left
+  bool ok() const { return ok_; }
+  size_t remaining() const { return size_ - pos_; }
+
+ private:
+  bool Need(uint64_t n);
+  const char* data_;
+  size_t size_;
+  size_t pos_ = 0;
+  bool ok_ = true;
+};
+
+// Decompresses a chunk's records. `compression` is "", "zstd" or "lz4"; any other is an
+// "unknown compression" error. The output must be exactly `uncompressed_size` bytes.
+core::StatusOr<std::string> Decompress(const std::string& compression, const std::string& data,
+                                       uint64_t uncompressed_size);
+
+}  // namespace exomap::import::mcap

@@ -1,0 +1,7 @@
+# The importers (import/): parsers on real and on broken input, and the end-to-end imports.
+exomap_add_test(exomap_import_test
+  SOURCES
+    bag_reader_test.cc
+    cdr_test.cc
+    mcap_bad_input_test.cc
+  LIBS exomap_import yaml-cpp SQLite::SQLite3)
