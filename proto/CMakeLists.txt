@@ -7,6 +7,7 @@ set(EXOMAP_PROTOS
   exomap/v1/map_service.proto
   exomap/v1/navigation.proto
   exomap/v1/map_export.proto
+  exomap/v1/localization.proto
   grpc/health/v1/health.proto
   grpc/reflection/v1alpha/reflection.proto
 )

@@ -11,6 +11,7 @@ add_library(exomap_server STATIC
   merge_queue.cc
   handlers/map_handlers.cc
   handlers/navigation_handlers.cc
+  handlers/localization_handlers.cc
   handlers/watch_map_handler.cc
   handlers/elevation_map_handler.cc
   map_view.cc

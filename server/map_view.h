@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/localization/localizer.h"
 #include "core/merge/map_state.h"
 #include "core/terrain/elevation_map.h"
 #include "core/terrain/place_clusters.h"
@@ -38,6 +39,8 @@ struct MapSnapshot {
   std::shared_ptr<const core::terrain::ElevationMap> elevation;
   std::shared_ptr<const core::planning::Roadmap> roadmap;
   std::vector<LabelledPlace> places;
+  // What Localize searches at this version; null before the first merge.
+  std::shared_ptr<const core::localization::LocalizationIndex> localization;
 };
 
 // What changed between two snapshots, for WatchMap.

@@ -109,7 +109,29 @@ void MergeJob::PublishHead(const std::string& kind, const std::string& session_i
   event.kind = kind;
   event.session_id = session_id;
   event.changed_regions = std::move(changed_regions);
-  map_view_->Publish(MakeSnapshot(head_, layers_.head()), std::move(event));
+  map_view_->Publish(MakeSnapshot(head_, layers_.head(), LocalizationIndexOfHead()),
+                     std::move(event));
+}
+
+std::shared_ptr<const core::localization::LocalizationIndex> MergeJob::LocalizationIndexOfHead() {
+  auto index = std::make_shared<core::localization::LocalizationIndex>();
+  index->vocabulary = merger_.shared_vocabulary();
+  index->database = merger_.shared_database();
+  index->sessions = merger_.indexed_sessions();
+  for (const std::string& id : index->sessions) {
+    auto known = cameras_.find(id);
+    if (known == cameras_.end()) {
+      core::StatusOr<core::SessionHeader> header = store_->GetSessionHeader(id);
+      if (!header.ok()) {
+        spdlog::warn("session {} left out of localization: {}", id, header.status().message());
+        continue;
+      }
+      known = cameras_.emplace(id, header->camera).first;
+    }
+    index->cameras.insert(*known);
+  }
+  if (index->empty()) return nullptr;
+  return index;
 }
 
 void MergeJob::Run(const std::string& session_id, ProgressBoard& board,

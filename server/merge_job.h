@@ -5,6 +5,7 @@
 // head map state between merges.
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -73,6 +74,9 @@ class MergeJob {
   core::Status EnsureVocabulary(const std::string& session_id);
   // Records a refused merge: state rejected with the reason, and a final progress event.
   void Reject(const std::string& session_id, const std::string& reason, ProgressBoard& board);
+  // What Localize searches at the head: the merger's vocabulary and keyframe index (shared,
+  // not copied) and each indexed session's camera; null when nothing is indexed.
+  std::shared_ptr<const core::localization::LocalizationIndex> LocalizationIndexOfHead();
   // Loads the head version's layers (octrees, elevation, roadmap) from the store; on error
   // logs it and starts from none, so the next merge rebuilds them from every session.
   void ReloadLayers();
@@ -85,6 +89,7 @@ class MergeJob {
   bool has_vocabulary_ = false;
   core::pipeline::MapLayerBuilder layers_;
   MapView* map_view_ = nullptr;
+  std::map<std::string, core::CameraCalibration> cameras_;  // of sessions seen by the index
 };
 
 }  // namespace exomap::server

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "server/handlers/map_export_handlers.h"
+#include "server/handlers/localization_handlers.h"
 #include "server/handlers/map_handlers.h"
 #include "server/handlers/navigation_handlers.h"
 #include "server/handlers/session_handlers.h"
@@ -111,6 +112,17 @@ grpc::Status MapServiceImpl::GetChanges(grpc::ServerContext*, const v1::GetChang
 grpc::Status MapServiceImpl::ExportMap(grpc::ServerContext* rpc, const v1::ExportMapRequest* request,
                                        grpc::ServerWriter<v1::MapChunk>* writer) {
   return Guard("ExportMap", [&] { return HandleExportMap(ctx_, rpc, *request, writer); });
+}
+
+grpc::Status MapServiceImpl::Localize(grpc::ServerContext*, const v1::LocalizeRequest* request,
+                                      v1::LocalizeResponse* response) {
+  return Guard("Localize", [&] { return HandleLocalize(ctx_, *request, response); });
+}
+
+grpc::Status MapServiceImpl::TrackSession(
+    grpc::ServerContext* rpc,
+    grpc::ServerReaderWriter<v1::TrackSessionResponse, v1::TrackSessionRequest>* stream) {
+  return Guard("TrackSession", [&] { return HandleTrackSession(ctx_, rpc, stream); });
 }
 
 }  // namespace exomap::server

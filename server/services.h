@@ -59,6 +59,12 @@ class MapServiceImpl final : public v1::MapService::Service {
                           v1::GetChangesResponse* response) override;
   grpc::Status ExportMap(grpc::ServerContext* rpc, const v1::ExportMapRequest* request,
                          grpc::ServerWriter<v1::MapChunk>* writer) override;
+  grpc::Status Localize(grpc::ServerContext* rpc, const v1::LocalizeRequest* request,
+                        v1::LocalizeResponse* response) override;
+  grpc::Status TrackSession(
+      grpc::ServerContext* rpc,
+      grpc::ServerReaderWriter<v1::TrackSessionResponse, v1::TrackSessionRequest>* stream)
+      override;
 
  private:
   ServiceContext& ctx_;

@@ -10,8 +10,9 @@ core::StatusOr<std::shared_ptr<const MapSnapshot>> LoadSnapshot(core::MapStore& 
   return MakeSnapshot(state, *layers);
 }
 
-std::shared_ptr<const MapSnapshot> MakeSnapshot(const core::MapState& state,
-                                                const core::pipeline::MapLayers& layers) {
+std::shared_ptr<const MapSnapshot> MakeSnapshot(
+    const core::MapState& state, const core::pipeline::MapLayers& layers,
+    std::shared_ptr<const core::localization::LocalizationIndex> localization) {
   auto snapshot = std::make_shared<MapSnapshot>();
   snapshot->version = state.version;
   snapshot->state = state;
@@ -19,6 +20,7 @@ std::shared_ptr<const MapSnapshot> MakeSnapshot(const core::MapState& state,
   snapshot->elevation = layers.elevation;
   snapshot->roadmap = layers.roadmap;
   snapshot->places = layers.places;
+  snapshot->localization = std::move(localization);
   return snapshot;
 }
 

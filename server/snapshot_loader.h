@@ -18,8 +18,10 @@ core::StatusOr<std::shared_ptr<const MapSnapshot>> LoadSnapshot(core::MapStore& 
                                                                 core::SessionStore& store,
                                                                 const core::MapState& state);
 
-// The snapshot queries use for `state` with its `layers`.
-std::shared_ptr<const MapSnapshot> MakeSnapshot(const core::MapState& state,
-                                                const core::pipeline::MapLayers& layers);
+// The snapshot queries use for `state` with its `layers` (and, for the head, the index
+// Localize searches; older versions have none).
+std::shared_ptr<const MapSnapshot> MakeSnapshot(
+    const core::MapState& state, const core::pipeline::MapLayers& layers,
+    std::shared_ptr<const core::localization::LocalizationIndex> localization = nullptr);
 
 }  // namespace exomap::server

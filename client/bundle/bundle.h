@@ -9,6 +9,10 @@
 
 namespace exomap::client {
 
+// Reads the camera of a session.yaml file (a bundle's, or one written for a camera alone);
+// errors name the file.
+core::StatusOr<core::CameraCalibration> ReadCameraFile(const std::filesystem::path& session_yaml);
+
 // Reads and validates session.yaml, graph.g2o and labels.csv (no keyframe data).
 // Errors name the file and, where there is one, the line.
 core::StatusOr<core::SessionHeader> ReadBundleHeader(const std::filesystem::path& dir);

@@ -115,6 +115,18 @@ Status CheckKeyframeFolders(const std::filesystem::path& dir, const core::Sessio
 
 }  // namespace
 
+StatusOr<core::CameraCalibration> ReadCameraFile(const std::filesystem::path& session_yaml) {
+  StatusOr<std::string> yaml =
+      internal::ReadBundleFile(session_yaml.parent_path(), session_yaml.filename().string());
+  if (!yaml.ok()) return yaml.status();
+  core::SessionHeader header;
+  Status parsed = internal::ParseSessionYaml(*yaml, &header);
+  if (!parsed.ok()) return Prefixed(parsed, session_yaml.string() + ": ");
+  Status valid = core::ValidateCalibration(header.camera);
+  if (!valid.ok()) return Prefixed(valid, session_yaml.string() + ": ");
+  return header.camera;
+}
+
 StatusOr<core::SessionHeader> ReadBundleHeader(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {

@@ -10,6 +10,7 @@
 #include "client/bundle/bundle.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/cli/eval_command.h"
+#include "client/cli/localize_command.h"
 #include "client/cli/navigation_commands.h"
 #include "client/cli/session_output.h"
 #include "client/cli/version_commands.h"
@@ -199,6 +200,7 @@ int main(int argc, char** argv) {
   AddEvalCommands(app, &eval_action);
   std::function<int()> navigation_action;
   AddPlanCommand(app, &o.server, &navigation_action);
+  AddLocalizeCommand(app, &o.server, &navigation_action);
 
   auto* upload = app.add_subcommand("upload", "Upload a session bundle directory");
   upload->add_option("DIR", o.dir, "session bundle directory")->required()->check(CLI::ExistingDirectory);

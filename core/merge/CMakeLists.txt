@@ -1,5 +1,6 @@
 target_sources(exomap_core PRIVATE
   intra_session_loops.cc
+  keyframe_blobs.cc
   keyframe_features.cc
   map_merger.cc
   merge_candidates.cc

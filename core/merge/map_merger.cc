@@ -59,9 +59,9 @@ Status MapMerger::Rebuild(SessionStore& store, const MapState& state,
                           const recognition::Vocabulary& vocabulary) {
   database_.reset();
   sessions_.clear();
-  vocabulary_ = vocabulary;
-  if (vocabulary_.empty()) return InvalidArgument("the vocabulary has no words");
-  auto database = std::make_unique<recognition::KeyframeDatabase>(vocabulary_.num_words());
+  vocabulary_ = std::make_shared<const recognition::Vocabulary>(vocabulary);
+  if (vocabulary_->empty()) return InvalidArgument("the vocabulary has no words");
+  auto database = std::make_shared<recognition::KeyframeDatabase>(vocabulary_->num_words());
   for (size_t i = 0; i < state.sessions.size(); ++i) {
     auto header = store.GetSessionHeader(state.sessions[i]);
     if (!header.ok()) return header.status();
@@ -83,14 +83,13 @@ Status MapMerger::Commit(const MergeResult& result) {
   if (std::find(sessions_.begin(), sessions_.end(), result.session_id) != sessions_.end()) {
     return FailedPrecondition("session " + result.session_id + " is already indexed");
   }
+  // A new database, not the shared one: localization may be reading the current one.
   const auto index = static_cast<uint32_t>(sessions_.size());
+  auto next = std::make_shared<recognition::KeyframeDatabase>(*database_);
   for (const PendingKeyframe& kf : result.pending) {
-    Status s = database_->Add(index, kf.vertex_id, kf.timestamp, kf.bow);
-    if (!s.ok()) {
-      database_->RemoveSession(index);
-      return s;
-    }
+    EXOMAP_RETURN_IF_ERROR(next->Add(index, kf.vertex_id, kf.timestamp, kf.bow));
   }
+  database_ = std::move(next);
   sessions_.push_back(result.session_id);
   return Status::Ok();
 }
@@ -137,14 +136,14 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
 
   auto t = Clock::now();
   auto features =
-      ComputeKeyframeFeatures(store, session_id, &vocabulary_, options.features, progress);
+      ComputeKeyframeFeatures(store, session_id, vocabulary_.get(), options.features, progress);
   if (!features.ok()) return features.status();
   auto pending = LoadBowVectors(store, *header, &d.keyframes_without_bow);
   if (!pending.ok()) return pending.status();
   result.pending = std::move(*pending);
   d.seconds.features = SecondsSince(t);
 
-  auto loops = FindIntraSessionLoops(store, *header, result.pending, vocabulary_.num_words(),
+  auto loops = FindIntraSessionLoops(store, *header, result.pending, vocabulary_->num_words(),
                                      options, &d, progress);
   if (!loops.ok()) return loops.status();
 

@@ -187,13 +187,20 @@ class MapMerger {
 
   // The sessions indexed, in merge order (equal to the committed MapState::sessions).
   const std::vector<std::string>& indexed_sessions() const { return sessions_; }
-  const recognition::Vocabulary& vocabulary() const { return vocabulary_; }
+  const recognition::Vocabulary& vocabulary() const { return *vocabulary_; }
+  // The vocabulary and the keyframe index as they are now, for readers on other threads
+  // (localization): Rebuild and Commit replace them and never modify what was shared.
+  std::shared_ptr<const recognition::Vocabulary> shared_vocabulary() const { return vocabulary_; }
+  std::shared_ptr<const recognition::KeyframeDatabase> shared_database() const {
+    return database_;
+  }
   // Keyframes indexed.
   size_t indexed_keyframes() const { return database_ ? database_->size() : 0; }
 
  private:
-  recognition::Vocabulary vocabulary_;
-  std::unique_ptr<recognition::KeyframeDatabase> database_;
+  std::shared_ptr<const recognition::Vocabulary> vocabulary_ =
+      std::make_shared<const recognition::Vocabulary>();
+  std::shared_ptr<const recognition::KeyframeDatabase> database_;
   std::vector<std::string> sessions_;  // database session index -> session id
 };
 

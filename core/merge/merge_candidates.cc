@@ -3,93 +3,35 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/common/parallel.h"
-#include "core/registration/stereo_depth.h"
+#include "core/merge/keyframe_blobs.h"
 
 namespace exomap::core::merge {
-namespace {
-
-using registration::ImageFeatures;
 using registration::PinholeCamera;
 
-std::string VertexName(const std::string& session_id, int64_t vertex_id) {
-  return "session " + session_id + " vertex " + std::to_string(vertex_id);
-}
-
-StatusOr<ImageFeatures> LoadSift(SessionStore& store, const std::string& id, int64_t v) {
-  auto blob = store.GetBlob(id, v, BlobKind::kSiftFeatures);
-  if (!blob.ok()) return blob.status();
-  auto features = registration::DeserializeFeatures(**blob);
-  if (!features.ok()) {
-    return Status(features.status().code(),
-                  VertexName(id, v) + " SIFT blob: " + features.status().message());
-  }
-  return features;
-}
-
-StatusOr<cv::Mat> LoadDepth(SessionStore& store, const std::string& id, int64_t v,
-                            double depth_scale) {
-  auto blob = store.GetBlob(id, v, BlobKind::kDepth);
-  if (!blob.ok()) return blob.status();
-  cv::Mat depth16;
-  try {
-    const std::string& bytes = **blob;
-    cv::Mat buf(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data()));
-    depth16 = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-  } catch (const std::exception& e) {
-    return InvalidArgument(VertexName(id, v) + ": depth image does not decode: " + e.what());
-  }
-  if (depth16.empty()) return InvalidArgument(VertexName(id, v) + ": depth image does not decode");
-  return registration::DepthFromUint16(depth16, depth_scale);
-}
-
-// A loaded candidate keyframe.
-struct LoadedCandidate {
-  std::string session_id;
-  int64_t vertex_id = 0;
-  ImageFeatures features;
-  cv::Mat depth;
-  PinholeCamera camera;
-};
-
-// Loads a candidate's SIFT and depth; false (not an error) when it has neither blob.
-StatusOr<bool> LoadCandidate(SessionStore& store, const SessionHeader& header, int64_t v,
-                             LoadedCandidate* out) {
-  auto sift = LoadSift(store, header.id, v);
-  if (!sift.ok() && sift.status().code() == StatusCode::kNotFound) return false;
-  if (!sift.ok()) return sift.status();
-  auto depth = LoadDepth(store, header.id, v, header.camera.depth_scale);
-  if (!depth.ok() && depth.status().code() == StatusCode::kNotFound) return false;
-  if (!depth.ok()) return depth.status();
-  out->session_id = header.id;
-  out->vertex_id = v;
-  out->features = std::move(*sift);
-  out->depth = std::move(*depth);
-  out->camera = PinholeCamera::FromCalibration(header.camera);
-  return true;
-}
-
-}  // namespace
-
-Matrix6d InflatedInformation(const Matrix6d& covariance, const MergeOptions& options) {
+Matrix6d InflatedCovariance(const Matrix6d& covariance, double scale,
+                            double min_translation_sigma, double min_rotation_sigma) {
   Matrix6d floor = Matrix6d::Zero();
   for (int i = 0; i < 6; ++i) {
-    const double s = i < 3 ? options.min_translation_sigma : options.min_rotation_sigma;
+    const double s = i < 3 ? min_translation_sigma : min_rotation_sigma;
     floor(i, i) = s * s;
   }
-  Matrix6d c = 0.5 * (covariance + covariance.transpose()) * options.covariance_scale;
+  Matrix6d c = 0.5 * (covariance + covariance.transpose()) * scale;
   if (!c.allFinite()) c = Matrix6d::Zero();
   for (int i = 0; i < 6; ++i) c(i, i) = std::max(c(i, i), floor(i, i));
   Eigen::LDLT<Matrix6d> ldlt(c);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0) {
-    c = floor;
-    ldlt.compute(c);
+    return floor;
   }
-  Matrix6d information = ldlt.solve(Matrix6d::Identity());
+  return c;
+}
+
+Matrix6d InflatedInformation(const Matrix6d& covariance, const MergeOptions& options) {
+  const Matrix6d c = InflatedCovariance(covariance, options.covariance_scale,
+                                        options.min_translation_sigma, options.min_rotation_sigma);
+  Matrix6d information = c.ldlt().solve(Matrix6d::Identity());
   return 0.5 * (information + information.transpose());
 }
 
@@ -97,17 +39,17 @@ StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
     SessionStore& store, const SessionHeader& query, int64_t query_vertex,
     const std::vector<CandidateRef>& candidates, const MergeOptions& options,
     RegistrationTally* tally) {
-  std::vector<LoadedCandidate> loaded;
+  std::vector<RegistrationKeyframe> loaded;
   loaded.reserve(candidates.size());
   for (const CandidateRef& ref : candidates) {
-    LoadedCandidate c;
-    auto ok = LoadCandidate(store, *ref.header, ref.vertex_id, &c);
+    RegistrationKeyframe c;
+    auto ok = LoadRegistrationKeyframe(store, ref.header->id, ref.vertex_id, ref.header->camera, &c);
     if (!ok.ok()) return ok.status();
     if (*ok) loaded.push_back(std::move(c));
   }
   tally->candidates += static_cast<int>(loaded.size());
   if (loaded.empty()) return std::optional<InterSessionEdge>();
-  auto query_features = LoadSift(store, query.id, query_vertex);
+  auto query_features = LoadSiftFeatures(store, query.id, query_vertex);
   if (!query_features.ok()) return query_features.status();
   std::vector<registration::CandidateView> views;
   for (size_t c = 0; c < loaded.size(); ++c) {
@@ -126,7 +68,7 @@ StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
   }
   if (!selection.found()) return std::optional<InterSessionEdge>();
   const registration::RegistrationResult& best = selection.best();
-  const LoadedCandidate& winner = loaded[selection.best_index];
+  const RegistrationKeyframe& winner = loaded[selection.best_index];
   InterSessionEdge edge;
   edge.from_session = winner.session_id;
   edge.from_vertex = winner.vertex_id;

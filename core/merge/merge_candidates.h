@@ -11,6 +11,12 @@
 
 namespace exomap::core::merge {
 
+// A registration covariance made honest: cov * scale, then each diagonal entry raised to the
+// sigma floors. Falls back to the floors alone when the result is not finite or not positive
+// definite.
+Matrix6d InflatedCovariance(const Matrix6d& covariance, double scale,
+                            double min_translation_sigma, double min_rotation_sigma);
+
 // The information matrix of a registration covariance after inflation: cov * scale, then
 // each diagonal entry raised to the options' sigma floors, then inverted. Falls back to the
 // floors alone when the covariance is not finite or not positive definite.

@@ -301,6 +301,23 @@ Status ValidateKeyframe(const Keyframe& keyframe, const CameraCalibration& camer
   return Status::Ok();
 }
 
+Status ValidateCalibration(const CameraCalibration& camera, const UploadLimits& limits) {
+  return CheckCalibration(camera, limits);
+}
+
+Status ValidateQueryImages(const std::string& color_png, const std::string& depth_png,
+                           const std::string& right_png, const CameraCalibration& camera,
+                           const UploadLimits& limits, const std::string& what) {
+  EXOMAP_RETURN_IF_ERROR(CheckColorPng(color_png, camera, limits, what + ": colour image"));
+  if (!depth_png.empty()) {
+    EXOMAP_RETURN_IF_ERROR(CheckDepthPng(depth_png, camera, limits, what + ": depth image"));
+  }
+  if (!right_png.empty()) {
+    EXOMAP_RETURN_IF_ERROR(CheckColorPng(right_png, camera, limits, what + ": right image"));
+  }
+  return Status::Ok();
+}
+
 Status ValidateSession(const Session& session, const UploadLimits& limits) {
   EXOMAP_RETURN_IF_ERROR(ValidateSessionHeader(session.header, limits));
   std::unordered_map<int64_t, int> keyframes_of;

@@ -55,6 +55,15 @@ Status ValidateSessionHeader(const SessionHeader& header, const UploadLimits& li
 Status ValidateKeyframe(const Keyframe& keyframe, const CameraCalibration& camera,
                         const UploadLimits& limits = {});
 
+// Checks a calibration alone (as ValidateSessionMetadata does for a session's camera).
+Status ValidateCalibration(const CameraCalibration& camera, const UploadLimits& limits = {});
+
+// Checks a localization query's images as ValidateKeyframe checks a keyframe's: the 8-bit
+// colour PNG is required, the depth and right PNGs optional. Errors start with `what`.
+Status ValidateQueryImages(const std::string& color_png, const std::string& depth_png,
+                           const std::string& right_png, const CameraCalibration& camera,
+                           const UploadLimits& limits, const std::string& what);
+
 // Checks a whole session: a valid header and exactly one valid keyframe per vertex.
 Status ValidateSession(const Session& session, const UploadLimits& limits = {});
 

@@ -132,6 +132,21 @@ core::Pose FromProto(const v1::Pose& p) {
   return pose;
 }
 
+core::StatusOr<core::CameraCalibration> FromProto(const v1::CameraCalibration& cam) {
+  core::CameraCalibration out;
+  out.width = cam.width();
+  out.height = cam.height();
+  out.fx = cam.fx();
+  out.fy = cam.fy();
+  out.cx = cam.cx();
+  out.cy = cam.cy();
+  out.depth_scale = cam.depth_scale();
+  if (!cam.has_t_base_camera()) return core::InvalidArgument("camera has no t_base_camera pose");
+  out.T_base_camera = FromProto(cam.t_base_camera());
+  out.stereo_baseline = cam.stereo_baseline();
+  return out;
+}
+
 core::StatusOr<core::SessionHeader> FromProto(const v1::SessionHeader& in) {
   core::SessionHeader out;
   out.id = in.id();
@@ -139,17 +154,9 @@ core::StatusOr<core::SessionHeader> FromProto(const v1::SessionHeader& in) {
   out.device = in.device();
   out.started_at_ms = in.started_at_ms();
   if (!in.has_camera()) return core::InvalidArgument("session header has no camera calibration");
-  const v1::CameraCalibration& cam = in.camera();
-  out.camera.width = cam.width();
-  out.camera.height = cam.height();
-  out.camera.fx = cam.fx();
-  out.camera.fy = cam.fy();
-  out.camera.cx = cam.cx();
-  out.camera.cy = cam.cy();
-  out.camera.depth_scale = cam.depth_scale();
-  if (!cam.has_t_base_camera()) return core::InvalidArgument("camera has no t_base_camera pose");
-  out.camera.T_base_camera = FromProto(cam.t_base_camera());
-  out.camera.stereo_baseline = cam.stereo_baseline();
+  auto camera = FromProto(in.camera());
+  if (!camera.ok()) return camera.status();
+  out.camera = *camera;
   out.vertices.reserve(in.vertices_size());
   for (const v1::Vertex& v : in.vertices()) {
     if (!v.has_t_m_b()) {

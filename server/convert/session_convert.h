@@ -26,6 +26,7 @@ void ToProto(const core::SessionSummary& in, v1::SessionSummary* out);
 // whose byte length is not a multiple of 12). Values are not range-checked here; that is
 // core::ValidateSessionHeader's job.
 core::Pose FromProto(const v1::Pose& in);  // the quaternion is kept as sent
+core::StatusOr<core::CameraCalibration> FromProto(const v1::CameraCalibration& in);
 core::StatusOr<core::SessionHeader> FromProto(const v1::SessionHeader& in);
 core::StatusOr<core::Keyframe> FromProto(const v1::Keyframe& in);
 core::StatusOr<core::SessionSummary> FromProto(const v1::SessionSummary& in);

@@ -1,0 +1,351 @@
+// localize_bench: how often, how well and how fast exomapd finds held-out keyframes in its
+// map (MapService.Localize and TrackSession), through a real daemon and real gRPC clients.
+//
+// The map must hold the sessions of the --map scenario folders (exomap-sim output, uploaded
+// and merged); --queries are walks of the same building that were never uploaded, --outside
+// walks of another building. Truth in the map frame comes from the simulator's ground
+// truth: the map vertices within 3 m of the query (by ground truth) are rigidly aligned to
+// their merged poses (Eigen::umeyama), so the error is the localization's against the map
+// around it; the global alignment over every map vertex (which adds the map's own error) is
+// reported beside it. Baseline in the same run: the merge's per-keyframe recognition and
+// registration of the same keyframe, in process on the same store (no gRPC, no fusion).
+//
+//   localize_bench --server 127.0.0.1:PORT --store exomap.db --map W/exo-seed-21 \
+//       --queries W/exo-seed-23 --outside W/human-seed-5 --count 200
+
+#include <CLI/CLI.hpp>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "client/bundle/bundle.h"
+#include "client/exomap_client.h"
+#include "client/localization_client.h"
+#include "core/io/tum.h"
+#include "core/localization/localizer.h"
+#include "core/merge/map_merger.h"
+#include "core/store/map_store.h"
+#include "storage/sqlite_store.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using exomap::client::LocalizeAnswer;
+using exomap::client::LocalizeKeyframe;
+using Clock = std::chrono::steady_clock;
+
+struct Args {
+  std::string server, store, csv;
+  std::vector<std::string> map_dirs, query_dirs, outside_dirs;
+  int count = 200;
+  int window = 5;
+};
+
+// One walk of a scenario folder: its bundle and ground-truth poses in vertex order.
+struct Walk {
+  fs::path dir;
+  exomap::core::SessionHeader header;
+  std::vector<Eigen::Isometry3d> truth;  // T_world_base per vertex
+};
+
+[[noreturn]] void Die(const std::string& message) {
+  std::cerr << "localize_bench: " << message << "\n";
+  std::exit(1);
+}
+
+std::vector<Walk> ReadScenario(const fs::path& dir) {
+  std::ifstream in(dir / "scenario.json");
+  if (!in) Die((dir / "scenario.json").string() + ": cannot open");
+  const nlohmann::json scenario = nlohmann::json::parse(in);
+  std::vector<Walk> walks;
+  for (const auto& session : scenario["sessions"]) {
+    Walk walk;
+    walk.dir = dir / session["dir"].get<std::string>();
+    auto header = exomap::client::ReadBundleHeader(walk.dir);
+    if (!header.ok()) Die(header.status().ToString());
+    walk.header = std::move(*header);
+    auto truth = exomap::core::ReadTum(walk.dir / "ground_truth" / "poses.txt");
+    if (!truth.ok()) Die(truth.status().ToString());
+    if (truth->size() != walk.header.vertices.size()) Die(walk.dir.string() + ": truth/vertex count");
+    for (const auto& p : *truth) walk.truth.push_back(p.pose.ToIsometry());
+    walks.push_back(std::move(walk));
+  }
+  return walks;
+}
+
+// Map vertices with both their merged pose and their ground truth.
+struct MapPoints {
+  std::vector<Eigen::Vector3d> world, map;
+  Eigen::Isometry3d T_map_world = Eigen::Isometry3d::Identity();  // global alignment
+};
+
+Eigen::Isometry3d Align(const std::vector<Eigen::Vector3d>& from,
+                        const std::vector<Eigen::Vector3d>& to) {
+  Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
+  for (size_t i = 0; i < from.size(); ++i) {
+    a.col(i) = from[i];
+    b.col(i) = to[i];
+  }
+  Eigen::Isometry3d T;
+  T.matrix() = Eigen::umeyama(a, b, false);
+  return T;
+}
+
+MapPoints ReadMap(exomap::client::ExomapClient& client, const std::vector<Walk>& walks) {
+  MapPoints points;
+  for (const Walk& walk : walks) {
+    auto trajectory = client.GetTrajectory(walk.header.id);
+    if (!trajectory.ok() || trajectory->disconnected) continue;
+    std::map<int64_t, Eigen::Vector3d> merged;
+    for (const auto& p : trajectory->poses) merged[p.vertex_id] = p.T_map_base.translation;
+    for (size_t i = 0; i < walk.header.vertices.size(); ++i) {
+      auto it = merged.find(walk.header.vertices[i].id);
+      if (it == merged.end()) continue;
+      points.world.push_back(walk.truth[i].translation());
+      points.map.push_back(it->second);
+    }
+  }
+  if (points.world.size() < 3) Die("the map holds fewer than 3 vertices of the --map walks");
+  points.T_map_world = Align(points.world, points.map);
+  return points;
+}
+
+// T_map_world from the map vertices within `radius` of `world_position` (global fallback).
+Eigen::Isometry3d LocalAlignment(const MapPoints& points, const Eigen::Vector3d& world_position,
+                                 double radius = 3.0) {
+  std::vector<Eigen::Vector3d> from, to;
+  for (size_t i = 0; i < points.world.size(); ++i) {
+    if ((points.world[i] - world_position).norm() <= radius) {
+      from.push_back(points.world[i]);
+      to.push_back(points.map[i]);
+    }
+  }
+  if (from.size() < 6) return points.T_map_world;
+  return Align(from, to);
+}
+
+struct Error {
+  double translation = 0, rotation_deg = 0;
+};
+
+Error ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth) {
+  const Eigen::Isometry3d d = truth.inverse() * estimate;
+  return {d.translation().norm(), Eigen::AngleAxisd(d.rotation()).angle() * 180.0 / M_PI};
+}
+
+// One query: keyframes (the last is the one answered for) and its truth index.
+struct Query {
+  const Walk* walk = nullptr;
+  std::vector<size_t> vertices;  // indices into the walk's vertices, oldest first
+};
+
+std::vector<Query> SampleQueries(const std::vector<Walk>& walks, int count, int window) {
+  std::vector<std::pair<const Walk*, size_t>> all;
+  for (const Walk& w : walks) {
+    for (size_t i = static_cast<size_t>(window - 1); i < w.header.vertices.size(); ++i) {
+      all.push_back({&w, i});
+    }
+  }
+  std::vector<Query> queries;
+  if (all.empty()) return queries;
+  const double stride = std::max(1.0, static_cast<double>(all.size()) / count);
+  for (double at = 0; at < all.size() && static_cast<int>(queries.size()) < count; at += stride) {
+    const auto& [walk, last] = all[static_cast<size_t>(at)];
+    Query q{walk, {}};
+    for (int k = window - 1; k >= 0; --k) q.vertices.push_back(last - k);
+    queries.push_back(q);
+  }
+  return queries;
+}
+
+std::vector<LocalizeKeyframe> KeyframesOf(const Query& q) {
+  std::vector<LocalizeKeyframe> out;
+  for (size_t i : q.vertices) {
+    auto k = exomap::client::QueryFromBundle(q.walk->dir, q.walk->header,
+                                             q.walk->header.vertices[i].id);
+    if (!k.ok()) Die(k.status().ToString());
+    out.push_back(std::move(*k));
+  }
+  if (out.size() == 1) out.front().T_odom_base.reset();
+  return out;
+}
+
+double Percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
+}
+
+// What one run of a kind of query gave.
+struct Tally {
+  std::string name;
+  int queries = 0, localized = 0, within = 0, wrong = 0;  // within 10 cm / 2°; > 0.5 m off
+  int within_global = 0;
+  std::vector<double> ms, errors;
+  std::map<std::string, int> failures;
+
+  void Print() const {
+    std::printf("%-24s %5d queries  localized %5.1f %%  within 10cm/2deg %5.1f %% (global "
+                "alignment %5.1f %%)  >0.5 m off: %d  median error %.3f m  p50 %.0f ms  p99 %.0f "
+                "ms\n",
+                name.c_str(), queries, 100.0 * localized / std::max(1, queries),
+                100.0 * within / std::max(1, queries),
+                100.0 * within_global / std::max(1, queries), wrong, Percentile(errors, 0.5),
+                Percentile(ms, 0.5), Percentile(ms, 0.99));
+    for (const auto& [reason, n] : failures) std::printf("    not localized: %s %d\n", reason.c_str(), n);
+  }
+};
+
+void Score(const LocalizeAnswer& answer, const Query& q, const MapPoints& points, bool inside,
+           Tally* t) {
+  ++t->queries;
+  if (!answer.localized()) {
+    ++t->failures[exomap::core::localization::LocalizeFailureName(answer.result.failure)];
+    return;
+  }
+  ++t->localized;
+  if (!inside) {
+    ++t->wrong;
+    return;
+  }
+  const Eigen::Isometry3d& world = q.walk->truth[q.vertices.back()];
+  const Eigen::Isometry3d local_truth = LocalAlignment(points, world.translation()) * world;
+  const Eigen::Isometry3d global_truth = points.T_map_world * world;
+  const Error e = ErrorOf(answer.result.T_map_base, local_truth);
+  const Error g = ErrorOf(answer.result.T_map_base, global_truth);
+  t->errors.push_back(e.translation);
+  if (e.translation <= 0.10 && e.rotation_deg <= 2.0) ++t->within;
+  if (g.translation <= 0.10 && g.rotation_deg <= 2.0) ++t->within_global;
+  if (e.translation > 0.5) ++t->wrong;
+}
+
+Tally RunLocalize(exomap::client::LocalizationClient& client, const std::vector<Query>& queries,
+                  const MapPoints& points, bool inside, const std::string& name) {
+  Tally t;
+  t.name = name;
+  for (const Query& q : queries) {
+    const std::vector<LocalizeKeyframe> keyframes = KeyframesOf(q);
+    const auto start = Clock::now();
+    auto answer = client.Localize(keyframes, q.walk->header.camera);
+    t.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (!answer.ok()) Die(answer.status().ToString());
+    Score(*answer, q, points, inside, &t);
+  }
+  return t;
+}
+
+// TrackSession over whole walks: the answer after each keyframe, scored from the 5th on.
+Tally RunTracking(exomap::client::LocalizationClient& client, const std::vector<Walk>& walks,
+                  const MapPoints& points) {
+  Tally t;
+  t.name = "TrackSession (kf >= 5)";
+  const auto start = Clock::now();
+  int sent = 0;
+  for (const Walk& walk : walks) {
+    auto stream = client.Track(walk.header.camera);
+    for (size_t i = 0; i < walk.header.vertices.size(); ++i) {
+      auto k = exomap::client::QueryFromBundle(walk.dir, walk.header, walk.header.vertices[i].id);
+      if (!k.ok()) Die(k.status().ToString());
+      const auto sent_at = Clock::now();
+      auto answer = stream->Send(*k);
+      if (!answer.ok()) Die(answer.status().ToString());
+      ++sent;
+      if (i < 4) continue;
+      t.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent_at).count());
+      Score(*answer, Query{&walk, {i}}, points, true, &t);
+    }
+    if (auto s = stream->Finish(); !s.ok()) Die(s.ToString());
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  std::printf("TrackSession throughput: %d keyframes in %.1f s = %.2f keyframes/s\n", sent,
+              seconds, sent / seconds);
+  return t;
+}
+
+// The baseline: recognition + registration of the same keyframes in process, as the merge
+// registers each of a session's keyframes (no gRPC, no image transfer, no fusion).
+void RunBaseline(const std::string& store_path, const std::vector<Query>& queries) {
+  auto store = exomap::storage::SqliteStore::Open(store_path);
+  if (!store.ok()) Die(store.status().ToString());
+  auto head = (*store)->LoadHead();
+  if (!head.ok()) Die(head.status().ToString());
+  auto blob = (*store)->GetMapBlob(exomap::core::kVocabularyBlob);
+  if (!blob.ok()) Die(blob.status().ToString());
+  auto vocabulary = exomap::core::recognition::Vocabulary::Deserialize(*blob);
+  if (!vocabulary.ok()) Die(vocabulary.status().ToString());
+  exomap::core::merge::MapMerger merger;
+  if (auto s = merger.Rebuild(**store, *head, *vocabulary); !s.ok()) Die(s.ToString());
+  exomap::core::localization::LocalizationIndex index{
+      merger.shared_vocabulary(), merger.shared_database(), merger.indexed_sessions(), {}};
+  for (const std::string& id : index.sessions) {
+    auto header = (*store)->GetSessionHeader(id);
+    if (header.ok()) index.cameras[id] = header->camera;
+  }
+  std::vector<double> ms;
+  for (const Query& q : queries) {
+    const Walk& w = *q.walk;
+    auto k = exomap::client::ReadBundleKeyframe(w.dir, w.header, w.header.vertices[q.vertices.back()].id);
+    if (!k.ok()) Die(k.status().ToString());
+    exomap::core::localization::QueryKeyframe query;
+    query.camera = w.header.camera;
+    const auto start = Clock::now();
+    cv::Mat buffer(1, static_cast<int>(k->color_png.size()), CV_8UC1, k->color_png.data());
+    query.grey = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
+    int candidates = 0;
+    auto h = exomap::core::localization::HypothesesOf(query, 0, index, *head, **store, {},
+                                                      &candidates);
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    if (!h.ok()) Die(h.status().ToString());
+  }
+  std::printf("%-24s %5zu queries  p50 %.0f ms  p99 %.0f ms\n", "baseline (in process)",
+              ms.size(), Percentile(ms, 0.5), Percentile(ms, 0.99));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  CLI::App app{"localize_bench: Localize and TrackSession on held-out walks through exomapd"};
+  app.add_option("--server", a.server, "exomapd address HOST:PORT")->required();
+  app.add_option("--store", a.store, "the daemon's SQLite store (for the in-process baseline)");
+  app.add_option("--map", a.map_dirs, "scenario folders whose sessions the map holds")->required();
+  app.add_option("--queries", a.query_dirs, "scenario folders of held-out walks")->required();
+  app.add_option("--outside", a.outside_dirs, "scenario folders of another building");
+  app.add_option("--count", a.count, "queries of each kind")->capture_default_str();
+  app.add_option("--window", a.window, "keyframes of a multi-keyframe query")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  exomap::client::ExomapClient client(a.server);
+  std::vector<Walk> map_walks, query_walks, outside_walks;
+  for (const auto& d : a.map_dirs) for (auto& w : ReadScenario(d)) map_walks.push_back(std::move(w));
+  for (const auto& d : a.query_dirs) for (auto& w : ReadScenario(d)) query_walks.push_back(std::move(w));
+  for (const auto& d : a.outside_dirs) for (auto& w : ReadScenario(d)) outside_walks.push_back(std::move(w));
+  const MapPoints points = ReadMap(client, map_walks);
+  std::printf("map: %zu aligned vertices\n", points.world.size());
+
+  exomap::client::LocalizationClient localizer(client.channel(), std::chrono::seconds(30));
+  const std::vector<Query> singles = SampleQueries(query_walks, a.count, 1);
+  const std::vector<Query> multis = SampleQueries(query_walks, a.count, a.window);
+  RunLocalize(localizer, singles, points, true, "Localize 1 keyframe").Print();
+  RunLocalize(localizer, multis, points, true, "Localize " + std::to_string(a.window) + " keyframes")
+      .Print();
+  if (!outside_walks.empty()) {
+    RunLocalize(localizer, SampleQueries(outside_walks, a.count, 1), points, false,
+                "outside, 1 keyframe").Print();
+    RunLocalize(localizer, SampleQueries(outside_walks, a.count, a.window), points, false,
+                "outside, " + std::to_string(a.window) + " keyframes").Print();
+  }
+  RunTracking(localizer, query_walks, points).Print();
+  if (!a.store.empty()) RunBaseline(a.store, singles);
+  return 0;
+}

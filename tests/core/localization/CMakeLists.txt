@@ -1,0 +1,1 @@
+exomap_add_test(pose_fusion_test SOURCES pose_fusion_test.cc LIBS exomap_core)
