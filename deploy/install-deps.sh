@@ -14,6 +14,10 @@ PACKAGES=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # storage, logging, config, CLI, JSON, digests
   libsqlite3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libssl-dev zlib1g-dev
+  # MCAP chunk decompression (bundle import of ROS 2 bags)
+  libzstd-dev liblz4-dev
+  # the importer tests' fixture generator (tests/import/fixtures, npm packages)
+  nodejs npm
   # the daemon's allocator (returns freed octree memory to the system)
   libjemalloc-dev
   # tests and benchmarks

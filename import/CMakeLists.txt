@@ -14,3 +14,21 @@ add_library(exomap_import STATIC
 )
 target_link_libraries(exomap_import PUBLIC exomap_core exomap_client
   PRIVATE SQLite::SQLite3 ZLIB::ZLIB PkgConfig::ZSTD PkgConfig::LZ4 yaml-cpp)
+target_sources(exomap_import PRIVATE
+  frame_rectifier.cc
+  gravity.cc
+  image_conversion.cc
+  keyframe_selection.cc
+  labels.cc
+  rosbag2_scan.cc
+  rosbag2_source.cc
+  session_builder.cc
+  tf_buffer.cc
+  topic_picking.cc
+)
+target_sources(exomap_import PRIVATE
+  euroc_source.cc
+  file_frames.cc
+  frames_source.cc
+  tum_rgbd_source.cc
+)

@@ -10,6 +10,7 @@
 #include "client/bundle/bundle.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/cli/eval_command.h"
+#include "client/cli/import_command.h"
 #include "client/cli/localize_command.h"
 #include "client/cli/navigation_commands.h"
 #include "client/cli/session_output.h"
@@ -233,6 +234,8 @@ int main(int argc, char** argv) {
   auto* validate = bundle->add_subcommand("validate", "Check a bundle as the server would");
   validate->add_option("DIR", o.dir, "session bundle directory")->required();
   validate->callback([&] { action = ValidateBundle; });
+  std::function<int()> import_action;
+  AddBundleImportCommand(*bundle, &import_action);
 
   auto* exp = app.add_subcommand("export", "Export parts of the map to files");
   exp->require_subcommand(1);
@@ -253,6 +256,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if (eval_action) return eval_action();
+  if (import_action) return import_action();
   if (navigation_action) return navigation_action();
   if (version_action) return version_action();
   return action ? action(o) : 2;

@@ -5,3 +5,10 @@ exomap_add_test(exomap_import_test
     cdr_test.cc
     mcap_bad_input_test.cc
   LIBS exomap_import yaml-cpp SQLite::SQLite3)
+
+# Needs node and `npm ci --prefix tests/import/fixtures`; skips with a message otherwise.
+exomap_add_test(exomap_import_rosbag2_test
+  SOURCES
+    fixture_bags.cc
+    rosbag2_import_test.cc
+  LIBS exomap_import)

@@ -1,0 +1,47 @@
+#include "tests/import/fixture_bags.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <mutex>
+
+namespace exomap::import::testing {
+
+namespace fs = std::filesystem;
+
+fs::path FixtureBags(std::string* why) {
+  static std::once_flag once;
+  static fs::path dir;
+  static std::string problem;
+  std::call_once(once, [] {
+    const fs::path fixtures = fs::path(EXOMAP_SOURCE_DIR) / "tests" / "import" / "fixtures";
+    if (!fs::exists(RealData() / "euroc_images" / "loop_pairs" / "left_img_0.png")) {
+      problem = "the EuRoC images are not in the real-data folder beside the checkout";
+      return;
+    }
+    if (std::system("command -v node >/dev/null 2>&1") != 0) {
+      problem = "node is not installed (apt-get install nodejs)";
+      return;
+    }
+    if (!fs::exists(fixtures / "node_modules" / "@mcap" / "core")) {
+      problem =
+          "the fixture generator's npm packages are missing: npm ci --prefix " + fixtures.string();
+      return;
+    }
+    const fs::path out =
+        fs::temp_directory_path() / ("exomap_fixture_bags_" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    const std::string command = "node '" + (fixtures / "make_bags.mjs").string() + "' '" +
+                                RealData().string() + "' '" + out.string() + "' > '" +
+                                out.string() + ".log' 2>&1";
+    if (std::system(command.c_str()) != 0) {
+      problem = "make_bags.mjs failed; see " + out.string() + ".log";
+      return;
+    }
+    dir = out;
+  });
+  if (why) *why = problem;
+  return dir;
+}
+
+}  // namespace exomap::import::testing

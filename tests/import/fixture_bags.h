@@ -1,0 +1,19 @@
+#pragma once
+// The ROS 2 bags that tests/import/fixtures/make_bags.mjs writes from the real EuRoC data
+// (with the Foxglove npm libraries), generated once per test binary into a temp folder.
+
+#include <filesystem>
+#include <string>
+
+namespace exomap::import::testing {
+
+// The real-data folder beside the checkout.
+inline std::filesystem::path RealData() {
+  return std::filesystem::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+// Returns the folder holding the generated bags, or "" with *why set when they cannot be
+// made (no real data, no node, no node_modules: run `npm ci --prefix tests/import/fixtures`).
+std::filesystem::path FixtureBags(std::string* why);
+
+}  // namespace exomap::import::testing
