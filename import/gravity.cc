@@ -12,7 +12,7 @@ constexpr int kIterations = 400;
 const double kMaxFloorAngleCos = std::cos(45.0 * M_PI / 180.0);
 
 struct Plane {
-  Eigen::Vector3d normal;  // unit, normal.z() > 0
+  Eigen::Vector3d normal;  // unit, on the prior's side
   double d = 0;            // normal . p + d = 0 on the plane
 };
 
@@ -29,8 +29,10 @@ int CountInliers(const std::vector<Eigen::Vector3d>& points, const Plane& plane,
   return n;
 }
 
-// The least-squares plane through the inliers (smallest principal axis), normal z >= 0.
-Plane Refine(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& inliers) {
+// The least-squares plane through the inliers (smallest principal axis), normal on the
+// prior's side.
+Plane Refine(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& inliers,
+             const Eigen::Vector3d& prior) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i : inliers) mean += points[i];
   mean /= inliers.size();
@@ -39,7 +41,7 @@ Plane Refine(const std::vector<Eigen::Vector3d>& points, const std::vector<int>&
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Plane p;
   p.normal = eig.eigenvectors().col(0).normalized();
-  if (p.normal.z() < 0) p.normal = -p.normal;
+  if (p.normal.dot(prior) < 0) p.normal = -p.normal;
   p.d = -p.normal.dot(mean);
   return p;
 }
@@ -61,7 +63,9 @@ std::optional<UpEstimate> UpFromImu(const std::vector<Eigen::Vector3d>& specific
 }
 
 std::optional<UpEstimate> UpFromFloor(const std::vector<Eigen::Vector3d>& points_m,
-                                      const std::vector<Eigen::Vector3d>& base_positions_m) {
+                                      const std::vector<Eigen::Vector3d>& base_positions_m,
+                                      const Eigen::Vector3d& prior_up) {
+  const Eigen::Vector3d prior = prior_up.normalized();
   const int min_inliers = std::max<int>(300, static_cast<int>(0.03 * points_m.size()));
   if (static_cast<int>(points_m.size()) < min_inliers || base_positions_m.empty()) {
     return std::nullopt;
@@ -78,8 +82,8 @@ std::optional<UpEstimate> UpFromFloor(const std::vector<Eigen::Vector3d>& points
     Eigen::Vector3d n = (b - a).cross(c - a);
     if (n.norm() < 1e-9) continue;
     n.normalize();
-    if (n.z() < 0) n = -n;
-    if (n.z() < kMaxFloorAngleCos) continue;
+    if (n.dot(prior) < 0) n = -n;
+    if (n.dot(prior) < kMaxFloorAngleCos) continue;
     Plane p{n, -n.dot(a)};
     if (p.normal.dot(bases) + p.d <= 0) continue;  // the bases must be above it
     const int count = CountInliers(points_m, p, nullptr);
@@ -88,7 +92,7 @@ std::optional<UpEstimate> UpFromFloor(const std::vector<Eigen::Vector3d>& points
   if (!best || best_count < min_inliers) return std::nullopt;
   std::vector<int> inliers;
   CountInliers(points_m, *best, &inliers);
-  const Plane refined = Refine(points_m, inliers);
+  const Plane refined = Refine(points_m, inliers, prior);
   UpEstimate e;
   e.up = refined.normal;
   e.source = "floor plane (" + std::to_string(inliers.size()) + " of " +

@@ -19,11 +19,13 @@ struct UpEstimate {
 // nullopt when there are none or they cancel out.
 std::optional<UpEstimate> UpFromImu(const std::vector<Eigen::Vector3d>& specific_force_m);
 
-// The normal of the largest plane within 45 degrees of horizontal that lies below the
-// base positions (so a ceiling is not taken for the floor), oriented towards them; found by
-// a seeded RANSAC (3 cm threshold) and refined by least squares. nullopt when no such
-// plane holds at least 300 points and 3% of the cloud.
+// The normal of the largest plane within 45 degrees of `prior_up` (the cameras' mean "up",
+// minus their image y axis: cameras are carried upright) that lies below the base positions
+// (so a ceiling is not taken for the floor), oriented towards them; found by a seeded
+// RANSAC (3 cm threshold) and refined by least squares. nullopt when no such plane holds at
+// least 300 points and 3% of the cloud.
 std::optional<UpEstimate> UpFromFloor(const std::vector<Eigen::Vector3d>& points_m,
-                                      const std::vector<Eigen::Vector3d>& base_positions_m);
+                                      const std::vector<Eigen::Vector3d>& base_positions_m,
+                                      const Eigen::Vector3d& prior_up = Eigen::Vector3d::UnitZ());
 
 }  // namespace exomap::import

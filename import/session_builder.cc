@@ -179,7 +179,12 @@ core::Status SessionBuilder::CheckGravity() {
   if (!up) {
     std::vector<Eigen::Vector3d> bases;
     for (const core::Vertex& v : h.vertices) bases.push_back(v.T_m_b.translation);
-    up = UpFromFloor(floor_sample_, bases);
+    // The cameras' mean "up" (minus the image y axis) says roughly where the floor is.
+    Eigen::Vector3d prior = Eigen::Vector3d::Zero();
+    const Eigen::Quaterniond R_b_c = h.camera.T_base_camera.rotation;
+    for (const core::Vertex& v : h.vertices)
+      prior -= v.T_m_b.rotation * (R_b_c * Eigen::Vector3d::UnitY());
+    up = UpFromFloor(floor_sample_, bases, prior.norm() > 1e-6 ? prior : Eigen::Vector3d::UnitZ());
   }
   if (!up) {
     Log("gravity: no IMU and no floor plane found; the session frame's tilt is not checked");
