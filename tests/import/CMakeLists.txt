@@ -14,3 +14,9 @@ exomap_add_test(exomap_import_rosbag2_test
     fixture_bags.cc
     rosbag2_import_test.cc
   LIBS exomap_import)
+
+# A real exomapd and the real CLI on the Kinect frames (tests/integration's DaemonProcess).
+exomap_add_test(exomap_import_merge_test
+  SOURCES kinect5_merge_test.cc
+  LIBS exomap_test_daemon exomap_client nlohmann_json::nlohmann_json)
+add_dependencies(exomap_import_merge_test exomapd exomap)

@@ -19,13 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using testing::RealData;
 
-fs::path Temp(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("exomap_import_src_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path Temp(const std::string& name) { return testing::ScratchDir(name); }
 
 ImportOptions EveryFrame() {
   ImportOptions o;

@@ -3,11 +3,39 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <fstream>
+#include <iterator>
 #include <mutex>
 
 namespace exomap::import::testing {
 
 namespace fs = std::filesystem;
+namespace {
+
+// Never destroyed, so that the exit handler can still use it.
+const fs::path& ScratchRoot() {
+  static const fs::path* root = [] {
+    auto* r = new fs::path(fs::temp_directory_path() /
+                           ("exomap_import_tests_" + std::to_string(::getpid())));
+    fs::remove_all(*r);
+    fs::create_directories(*r);
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(ScratchRoot(), ec);
+    });
+    return r;
+  }();
+  return *root;
+}
+
+}  // namespace
+
+fs::path ScratchDir(const std::string& name) {
+  const fs::path dir = ScratchRoot() / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
 
 fs::path FixtureBags(std::string* why) {
   static std::once_flag once;
@@ -33,9 +61,10 @@ fs::path FixtureBags(std::string* why) {
     fs::remove_all(out);
     const std::string command = "node '" + (fixtures / "make_bags.mjs").string() + "' '" +
                                 RealData().string() + "' '" + out.string() + "' > '" +
-                                out.string() + ".log' 2>&1";
+                                (ScratchRoot() / "make_bags.log").string() + "' 2>&1";
     if (std::system(command.c_str()) != 0) {
-      problem = "make_bags.mjs failed; see " + out.string() + ".log";
+      std::ifstream log(ScratchRoot() / "make_bags.log");
+      problem = "make_bags.mjs failed: " + std::string(std::istreambuf_iterator<char>(log), {});
       return;
     }
     dir = out;

@@ -16,4 +16,8 @@ inline std::filesystem::path RealData() {
 // made (no real data, no node, no node_modules: run `npm ci --prefix tests/import/fixtures`).
 std::filesystem::path FixtureBags(std::string* why);
 
+// A fresh, empty folder `name` under this process's scratch folder, which is removed (with
+// the generated bags) when the test binary exits.
+std::filesystem::path ScratchDir(const std::string& name);
+
 }  // namespace exomap::import::testing

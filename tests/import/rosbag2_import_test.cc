@@ -38,12 +38,7 @@ ImportOptions EveryFrame() {
   return o;
 }
 
-fs::path Temp(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("exomap_import_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p;
-}
+fs::path Temp(const std::string& name) { return testing::ScratchDir(name); }
 
 const char* kFormats[] = {"mcap_none", "mcap_zstd", "mcap_lz4", "db3"};
 
@@ -199,6 +194,30 @@ TEST(Rosbag2Import, MissingTopicsAreNamed) {
   ASSERT_FALSE(frames.ok());
   EXPECT_NE(frames.status().message().find("base_link"), std::string::npos)
       << frames.status().ToString();
+}
+
+TEST(Rosbag2Import, ImuGivesTheGravityCheckWhateverTheBaseFrame) {
+  REQUIRE_FIXTURE_BAGS(bags);
+  // The base may be the body (where the IMU is) or the camera: the IMU's mount from
+  // /tf_static brings its specific force into the map frame either way.
+  for (const char* base : {"body", "cam0"}) {
+    SCOPED_TRACE(base);
+    std::vector<std::string> log;
+    ImportOptions o = EveryFrame();
+    o.log = [&](const std::string& line) { log.push_back(line); };
+    Rosbag2Options t = TfPoses();
+    t.base_frame = base;
+    auto session = ImportRosbag2(bags / "loop_pairs_mcap_lz4", t, o);
+    ASSERT_TRUE(session.ok()) << session.status().ToString();
+    bool picked = false, checked = false;
+    for (const std::string& line : log) {
+      picked = picked || line == "imu:         /imu0";
+      checked = checked || (line.find("gravity: the session frame is tilted 0.0 deg (from the "
+                                      "IMU (") == 0);
+    }
+    EXPECT_TRUE(picked);
+    EXPECT_TRUE(checked) << (log.empty() ? "" : log.back());
+  }
 }
 
 }  // namespace
