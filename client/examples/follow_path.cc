@@ -3,15 +3,28 @@
 // the map changes (a merge or a rollback), until Ctrl-C.
 //
 //   exomap-follow-path --server 127.0.0.1:50051 --from 1.0,2.0 --to-label office
+//
+// With --bundle instead of --from it walks a recorded session bundle as if it were the
+// exoskeleton: streams its keyframes with their odometry poses (TrackSession), prints each
+// localized pose, plans from "here" once localized and re-plans on every map change, until
+// the bundle ends.
+//
+//   exomap-follow-path --bundle walk/ --to-label office [--speed 1]
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <iomanip>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
+#include "client/bundle/bundle.h"
+#include "client/exomap_client.h"
+#include "client/localization_client.h"
 #include "client/navigation_client.h"
 
 namespace {
@@ -27,7 +40,10 @@ bool ParsePoint(const std::string& text, Eigen::Vector2d* p) {
   return static_cast<bool>(in >> p->x() >> comma >> p->y()) && comma == ',' && in.peek() == EOF;
 }
 
+std::mutex print_mutex;  // plans print from the re-planning thread, poses from the main one
+
 void PrintPlan(const exomap::core::StatusOr<PlanResult>& plan, const MapEvent& trigger) {
+  std::lock_guard<std::mutex> lock(print_mutex);
   std::cout << "map version " << trigger.version << " (" << trigger.kind << "): ";
   if (!plan.ok()) {
     std::cout << "error: " << plan.status().ToString() << "\n" << std::flush;
@@ -47,20 +63,97 @@ void PrintPlan(const exomap::core::StatusOr<PlanResult>& plan, const MapEvent& t
   std::cout << "\n" << std::flush;
 }
 
+void PrintLocalization(int64_t index, const exomap::client::LocalizeAnswer& answer) {
+  std::lock_guard<std::mutex> lock(print_mutex);
+  std::cout << "keyframe " << index << ": ";
+  if (!answer.localized()) {
+    std::cout << "NOT_LOCALIZED ("
+              << exomap::core::localization::LocalizeFailureName(answer.result.failure)
+              << ")\n" << std::flush;
+    return;
+  }
+  const Eigen::Vector3d t = answer.result.T_map_base.translation();
+  const Eigen::Vector3d x_axis = answer.result.T_map_base.rotation().col(0);
+  std::cout << std::fixed << std::setprecision(2) << "LOCALIZED x " << t.x() << " y " << t.y()
+            << " yaw " << std::atan2(x_axis.y(), x_axis.x()) << " (map version "
+            << answer.version << ", " << answer.result.inliers << " inliers)\n"
+            << std::flush;
+}
+
+// Walks the bundle's keyframes through a Navigator; plans and re-plans from "here" once
+// localized. Returns the exit status: 0 when it was localized at least once.
+int WalkBundle(const std::string& server, const std::string& dir, const PlanGoal& goal,
+               double speed) {
+  auto header = exomap::client::ReadBundleHeader(dir);
+  if (!header.ok()) {
+    std::cerr << "exomap-follow-path: " << header.status().ToString() << "\n";
+    return 1;
+  }
+  exomap::client::ExomapClient channel_owner(server);
+  exomap::client::NavigationClient navigation(channel_owner.channel());
+  exomap::client::LocalizationClient localization(channel_owner.channel());
+  exomap::client::Navigator navigator(localization, navigation, header->camera);
+  std::thread replanning;
+  bool localized_once = false;
+  double previous_time = header->vertices.empty() ? 0 : header->vertices.front().timestamp;
+  for (size_t i = 0; i < header->vertices.size(); ++i) {
+    const exomap::core::Vertex& vertex = header->vertices[i];
+    if (speed > 0 && vertex.timestamp > previous_time) {
+      std::this_thread::sleep_for(
+          std::chrono::duration<double>((vertex.timestamp - previous_time) / speed));
+    }
+    previous_time = vertex.timestamp;
+    auto keyframe = exomap::client::QueryFromBundle(dir, *header, vertex.id);
+    if (!keyframe.ok()) {
+      std::cerr << "exomap-follow-path: " << keyframe.status().ToString() << "\n";
+      break;
+    }
+    auto answer = navigator.AddKeyframe(*keyframe);
+    if (!answer.ok()) {
+      std::cerr << "exomap-follow-path: " << answer.status().ToString() << "\n";
+      break;
+    }
+    PrintLocalization(static_cast<int64_t>(i), *answer);
+    if (answer->localized() && !localized_once) {
+      localized_once = true;
+      replanning = std::thread([&] {
+        exomap::core::Status ended = navigator.RunReplanning(goal, PrintPlan);
+        if (!ended.ok()) std::cerr << "exomap-follow-path: " << ended.ToString() << "\n";
+      });
+    }
+  }
+  navigator.StopReplanning();
+  if (replanning.joinable()) replanning.join();
+  navigator.Finish();
+  if (!localized_once) std::cerr << "exomap-follow-path: never localized in the map\n";
+  return localized_once ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"exomap-follow-path: plan on exomapd's map and re-plan when it changes"};
-  std::string server = "127.0.0.1:50051", from, to, to_label;
+  std::string server = "127.0.0.1:50051", from, to, to_label, bundle;
+  double speed = 0;
   app.add_option("--server", server, "exomapd address HOST:PORT")->capture_default_str();
-  app.add_option("--from", from, "start X,Y in the map frame (metres)")->required();
+  auto* from_opt = app.add_option("--from", from, "start X,Y in the map frame (metres)");
+  auto* bundle_opt = app.add_option("--bundle", bundle,
+                                    "walk this recorded bundle instead of starting at --from")
+                         ->check(CLI::ExistingDirectory);
+  from_opt->excludes(bundle_opt);
+  app.add_option("--speed", speed,
+                 "with --bundle: 1 replays at the recorded pace, 0 as fast as answers come")
+      ->capture_default_str();
   auto* to_opt = app.add_option("--to", to, "goal X,Y in the map frame (metres)");
   auto* label_opt = app.add_option("--to-label", to_label, "goal place label, e.g. office");
   to_opt->excludes(label_opt);
-  app.require_option(2, 3);
   CLI11_PARSE(app, argc, argv);
-  Eigen::Vector2d start, goal;
-  if (!ParsePoint(from, &start) || (!to.empty() && !ParsePoint(to, &goal))) {
+  if (from.empty() == bundle.empty()) {
+    std::cerr << "exomap-follow-path: give --from X,Y or --bundle DIR\n";
+    return 2;
+  }
+  Eigen::Vector2d start = Eigen::Vector2d::Zero(), goal;
+  if ((!from.empty() && !ParsePoint(from, &start)) || (!to.empty() && !ParsePoint(to, &goal))) {
     std::cerr << "exomap-follow-path: points are X,Y, e.g. --from 1.5,-2\n";
     return 2;
   }
@@ -68,6 +161,8 @@ int main(int argc, char** argv) {
     std::cerr << "exomap-follow-path: give --to X,Y or --to-label LABEL\n";
     return 2;
   }
+  const PlanGoal plan_goal = to.empty() ? PlanGoal::Label(to_label) : PlanGoal::Point(goal);
+  if (!bundle.empty()) return WalkBundle(server, bundle, plan_goal, speed);
 
   sigset_t signals;
   sigemptyset(&signals);
@@ -76,8 +171,7 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   exomap::client::NavigationClient client(server);
-  exomap::client::Replanner replanner(
-      client, start, to.empty() ? PlanGoal::Label(to_label) : PlanGoal::Point(goal), PrintPlan);
+  exomap::client::Replanner replanner(client, start, plan_goal, PrintPlan);
   replanner.OnWatchError([](const exomap::core::Status& s) {
     std::cerr << "exomap-follow-path: " << s.ToString() << " (retrying)\n";
   });

@@ -51,6 +51,7 @@ PoseHypothesis ToHypothesis(const registration::RegistrationResult& r, const Map
   h.session_id = key.first;
   h.vertex_id = key.second;
   h.inliers = r.inliers;
+  h.odom_position = query.T_odom_base.translation();
   const Eigen::Isometry3d T_map_bq = T_map_bp.ToIsometry() * r.T_base;
   h.T_map_odom = T_map_bq * query.T_odom_base.inverse();
   const Matrix6d base_covariance =
@@ -157,9 +158,12 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
   return out;
 }
 
-Localization Conclude(const std::vector<PoseHypothesis>& hypotheses, int keyframes_queried,
+Localization Conclude(std::vector<PoseHypothesis> hypotheses, int keyframes_queried,
                       int candidates, const Eigen::Isometry3d& T_odom_newest,
                       const LocalizeOptions& options) {
+  for (PoseHypothesis& h : hypotheses) {
+    h.distance_to_newest = (h.odom_position - T_odom_newest.translation()).norm();
+  }
   Localization out;
   out.candidates = candidates;
   out.registrations_accepted = static_cast<int>(hypotheses.size());

@@ -102,8 +102,9 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
                                                    const LocalizeOptions& options,
                                                    int* candidates);
 
-// Turns fused hypotheses into an answer for the newest keyframe (T_odom_newest).
-Localization Conclude(const std::vector<PoseHypothesis>& hypotheses, int keyframes_queried,
+// Fuses the hypotheses into an answer for the newest keyframe (at T_odom_newest); each
+// hypothesis's distance_to_newest is set from its odom_position here.
+Localization Conclude(std::vector<PoseHypothesis> hypotheses, int keyframes_queried,
                       int candidates, const Eigen::Isometry3d& T_odom_newest,
                       const LocalizeOptions& options);
 

@@ -47,7 +47,8 @@ std::vector<int> ClusterAround(const std::vector<PoseHypothesis>& h, int center,
                                const FusionOptions& options) {
   std::vector<int> members;
   for (int i = 0; i < static_cast<int>(h.size()); ++i) {
-    if (Agree(h[center].T_map_odom, h[i].T_map_odom, options)) members.push_back(i);
+    const double distance = std::max(h[center].distance_to_newest, h[i].distance_to_newest);
+    if (Agree(h[center].T_map_odom, h[i].T_map_odom, options, distance)) members.push_back(i);
   }
   return members;
 }
@@ -91,6 +92,9 @@ Status FusionOptions::Validate() const {
   if (!(agree_translation > 0) || !(agree_rotation > 0)) {
     return InvalidArgument("fusion: the agreement gate must be positive");
   }
+  if (!(drift_per_metre >= 0) || !(rotation_drift_per_metre >= 0)) {
+    return InvalidArgument("fusion: the drift rates must be >= 0");
+  }
   if (min_agreeing < 1 || strong_inliers < 1 || min_keyframes < 1) {
     return InvalidArgument("fusion: min_agreeing, strong_inliers and min_keyframes must be >= 1");
   }
@@ -100,9 +104,11 @@ Status FusionOptions::Validate() const {
   return Status::Ok();
 }
 
-bool Agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const FusionOptions& options) {
-  return (a.translation() - b.translation()).norm() <= options.agree_translation &&
-         RotationAngle(a, b) <= options.agree_rotation;
+bool Agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const FusionOptions& options,
+           double distance) {
+  return (a.translation() - b.translation()).norm() <=
+             options.agree_translation + 3 * options.drift_per_metre * distance &&
+         RotationAngle(a, b) <= options.agree_rotation + 3 * options.rotation_drift_per_metre * distance;
 }
 
 void WeightedMean(const std::vector<Eigen::Isometry3d>& poses,
@@ -179,7 +185,12 @@ FusedPose FuseHypotheses(const std::vector<PoseHypothesis>& h, int keyframes_que
   std::vector<Matrix6d> covariances;
   for (int i : best_members) {
     poses.push_back(h[i].T_map_odom);
-    covariances.push_back(h[i].covariance);
+    Matrix6d c = h[i].covariance;
+    const double t = options.drift_per_metre * h[i].distance_to_newest;
+    const double r = options.rotation_drift_per_metre * h[i].distance_to_newest;
+    c.diagonal() += (Eigen::Matrix<double, 6, 1>() << t * t, t * t, t * t, r * r, r * r, r * r)
+                        .finished();
+    covariances.push_back(c);
   }
   WeightedMean(poses, covariances, &out.T_map_odom, &out.covariance);
   out.failure = FusionFailure::kNone;

@@ -26,12 +26,24 @@ struct PoseHypothesis {
   // Of a right perturbation of T_map_odom, ordered (x, y, z, rx, ry, rz).
   Matrix6d covariance = Matrix6d::Identity();
   int inliers = 0;
+  // Where the query keyframe was in the odometry frame.
+  Eigen::Vector3d odom_position = Eigen::Vector3d::Zero();
+  // Straight-line odometry distance (metres) from this hypothesis's query keyframe to the
+  // newest one: the odometry between them has drifted by up to this much times the
+  // options' drift rates, which widens the agreement gate and the covariance.
+  double distance_to_newest = 0;
 };
 
 // When hypotheses agree, and how much agreement an answer needs.
 struct FusionOptions {
   double agree_translation = 0.25;  // metres between two hypotheses' T_map_odom
   double agree_rotation = 0.052;    // radians (3 degrees)
+  // Odometry drift per metre travelled (1 sigma): translation (metres) and rotation
+  // (radians). A hypothesis from a keyframe d metres before the newest gets their d-fold
+  // added to its covariance and to the agreement gate, so the newest keyframe's own
+  // registrations weigh most in the answer's pose.
+  double drift_per_metre = 0.02;
+  double rotation_drift_per_metre = 0.005;
   // A cluster is an answer when it holds at least min_agreeing hypotheses, or a single one
   // with at least strong_inliers inliers.
   int min_agreeing = 2;
@@ -60,8 +72,10 @@ struct FusedPose {
   bool ok() const { return failure == FusionFailure::kNone; }
 };
 
-// True when a and b are within the options' agreement gate of each other.
-bool Agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const FusionOptions& options);
+// True when a and b are within the options' agreement gate of each other, widened by the
+// odometry drift over `distance` metres.
+bool Agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const FusionOptions& options,
+           double distance = 0);
 
 // Clusters the hypotheses around the one most others agree with (ties: most inliers) and
 // fuses that cluster. `keyframes_queried` is how many query keyframes produced hypotheses

@@ -14,4 +14,5 @@ exomap_add_benchmark(euroc_merge_bench SOURCES euroc_merge_bench.cc LIBS exomap_
 exomap_add_benchmark(merge_memory_bench SOURCES merge_memory_bench.cc LIBS exomap_core exomap_storage exomap_sim exomap_client)
 exomap_add_benchmark(change_tables_bench SOURCES change_tables_bench.cc LIBS exomap_core exomap_storage exomap_sim exomap_client)
 exomap_add_benchmark(navigation_bench SOURCES navigation_bench.cc LIBS exomap_server exomap_client)
-exomap_add_benchmark(localize_bench SOURCES localize_bench.cc LIBS exomap_client exomap_storage CLI11::CLI11)
+exomap_add_benchmark(localize_bench SOURCES localize_bench.cc ../integration/map_truth.cc
+  LIBS exomap_client exomap_storage CLI11::CLI11 nlohmann_json::nlohmann_json)

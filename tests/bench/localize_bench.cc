@@ -3,11 +3,10 @@
 //
 // The map must hold the sessions of the --map scenario folders (exomap-sim output, uploaded
 // and merged); --queries are walks of the same building that were never uploaded, --outside
-// walks of another building. Truth in the map frame comes from the simulator's ground
-// truth: the map vertices within 3 m of the query (by ground truth) are rigidly aligned to
-// their merged poses (Eigen::umeyama), so the error is the localization's against the map
-// around it; the global alignment over every map vertex (which adds the map's own error) is
-// reported beside it. Baseline in the same run: the merge's per-keyframe recognition and
+// walks of another building. Truth in the map frame comes from the simulator's ground truth
+// relative to the nearest merged map vertex (tests/integration/map_truth.h), so the error is
+// the localization's against the map around it; the error through the global alignment
+// over every map vertex (which adds the map's own error) is reported beside it. Baseline in the same run: the merge's per-keyframe recognition and
 // registration of the same keyframe, in process on the same store (no gRPC, no fusion).
 //
 //   localize_bench --server 127.0.0.1:PORT --store exomap.db --map W/exo-seed-21 \
@@ -36,6 +35,7 @@
 #include "core/merge/map_merger.h"
 #include "core/store/map_store.h"
 #include "storage/sqlite_store.h"
+#include "tests/integration/map_truth.h"
 
 namespace {
 
@@ -44,18 +44,14 @@ using exomap::client::LocalizeAnswer;
 using exomap::client::LocalizeKeyframe;
 using Clock = std::chrono::steady_clock;
 
+using Walk = exomap::testing::SimulatedWalk;
+using exomap::testing::MapTruth;
+
 struct Args {
   std::string server, store, csv;
   std::vector<std::string> map_dirs, query_dirs, outside_dirs;
   int count = 200;
   int window = 5;
-};
-
-// One walk of a scenario folder: its bundle and ground-truth poses in vertex order.
-struct Walk {
-  fs::path dir;
-  exomap::core::SessionHeader header;
-  std::vector<Eigen::Isometry3d> truth;  // T_world_base per vertex
 };
 
 [[noreturn]] void Die(const std::string& message) {
@@ -64,83 +60,9 @@ struct Walk {
 }
 
 std::vector<Walk> ReadScenario(const fs::path& dir) {
-  std::ifstream in(dir / "scenario.json");
-  if (!in) Die((dir / "scenario.json").string() + ": cannot open");
-  const nlohmann::json scenario = nlohmann::json::parse(in);
-  std::vector<Walk> walks;
-  for (const auto& session : scenario["sessions"]) {
-    Walk walk;
-    walk.dir = dir / session["dir"].get<std::string>();
-    auto header = exomap::client::ReadBundleHeader(walk.dir);
-    if (!header.ok()) Die(header.status().ToString());
-    walk.header = std::move(*header);
-    auto truth = exomap::core::ReadTum(walk.dir / "ground_truth" / "poses.txt");
-    if (!truth.ok()) Die(truth.status().ToString());
-    if (truth->size() != walk.header.vertices.size()) Die(walk.dir.string() + ": truth/vertex count");
-    for (const auto& p : *truth) walk.truth.push_back(p.pose.ToIsometry());
-    walks.push_back(std::move(walk));
-  }
-  return walks;
-}
-
-// Map vertices with both their merged pose and their ground truth.
-struct MapPoints {
-  std::vector<Eigen::Vector3d> world, map;
-  Eigen::Isometry3d T_map_world = Eigen::Isometry3d::Identity();  // global alignment
-};
-
-Eigen::Isometry3d Align(const std::vector<Eigen::Vector3d>& from,
-                        const std::vector<Eigen::Vector3d>& to) {
-  Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
-  for (size_t i = 0; i < from.size(); ++i) {
-    a.col(i) = from[i];
-    b.col(i) = to[i];
-  }
-  Eigen::Isometry3d T;
-  T.matrix() = Eigen::umeyama(a, b, false);
-  return T;
-}
-
-MapPoints ReadMap(exomap::client::ExomapClient& client, const std::vector<Walk>& walks) {
-  MapPoints points;
-  for (const Walk& walk : walks) {
-    auto trajectory = client.GetTrajectory(walk.header.id);
-    if (!trajectory.ok() || trajectory->disconnected) continue;
-    std::map<int64_t, Eigen::Vector3d> merged;
-    for (const auto& p : trajectory->poses) merged[p.vertex_id] = p.T_map_base.translation;
-    for (size_t i = 0; i < walk.header.vertices.size(); ++i) {
-      auto it = merged.find(walk.header.vertices[i].id);
-      if (it == merged.end()) continue;
-      points.world.push_back(walk.truth[i].translation());
-      points.map.push_back(it->second);
-    }
-  }
-  if (points.world.size() < 3) Die("the map holds fewer than 3 vertices of the --map walks");
-  points.T_map_world = Align(points.world, points.map);
-  return points;
-}
-
-// T_map_world from the map vertices within `radius` of `world_position` (global fallback).
-Eigen::Isometry3d LocalAlignment(const MapPoints& points, const Eigen::Vector3d& world_position,
-                                 double radius = 3.0) {
-  std::vector<Eigen::Vector3d> from, to;
-  for (size_t i = 0; i < points.world.size(); ++i) {
-    if ((points.world[i] - world_position).norm() <= radius) {
-      from.push_back(points.world[i]);
-      to.push_back(points.map[i]);
-    }
-  }
-  if (from.size() < 6) return points.T_map_world;
-  return Align(from, to);
-}
-
-struct Error {
-  double translation = 0, rotation_deg = 0;
-};
-
-Error ErrorOf(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d& truth) {
-  const Eigen::Isometry3d d = truth.inverse() * estimate;
-  return {d.translation().norm(), Eigen::AngleAxisd(d.rotation()).angle() * 180.0 / M_PI};
+  auto walks = exomap::testing::ReadSimulatedWalks(dir);
+  if (!walks.ok()) Die(walks.status().ToString());
+  return std::move(*walks);
 }
 
 // One query: keyframes (the last is the one answered for) and its truth index.
@@ -206,7 +128,7 @@ struct Tally {
   }
 };
 
-void Score(const LocalizeAnswer& answer, const Query& q, const MapPoints& points, bool inside,
+void Score(const LocalizeAnswer& answer, const Query& q, const MapTruth& truth, bool inside,
            Tally* t) {
   ++t->queries;
   if (!answer.localized()) {
@@ -219,18 +141,16 @@ void Score(const LocalizeAnswer& answer, const Query& q, const MapPoints& points
     return;
   }
   const Eigen::Isometry3d& world = q.walk->truth[q.vertices.back()];
-  const Eigen::Isometry3d local_truth = LocalAlignment(points, world.translation()) * world;
-  const Eigen::Isometry3d global_truth = points.T_map_world * world;
-  const Error e = ErrorOf(answer.result.T_map_base, local_truth);
-  const Error g = ErrorOf(answer.result.T_map_base, global_truth);
+  const auto e = exomap::testing::ErrorOf(answer.result.T_map_base, truth.LocalTruth(world));
+  const auto g = exomap::testing::ErrorOf(answer.result.T_map_base, truth.GlobalTruth(world));
   t->errors.push_back(e.translation);
-  if (e.translation <= 0.10 && e.rotation_deg <= 2.0) ++t->within;
-  if (g.translation <= 0.10 && g.rotation_deg <= 2.0) ++t->within_global;
+  if (e.Within(0.10, 2.0)) ++t->within;
+  if (g.Within(0.10, 2.0)) ++t->within_global;
   if (e.translation > 0.5) ++t->wrong;
 }
 
 Tally RunLocalize(exomap::client::LocalizationClient& client, const std::vector<Query>& queries,
-                  const MapPoints& points, bool inside, const std::string& name) {
+                  const MapTruth& truth, bool inside, const std::string& name) {
   Tally t;
   t.name = name;
   for (const Query& q : queries) {
@@ -239,14 +159,14 @@ Tally RunLocalize(exomap::client::LocalizationClient& client, const std::vector<
     auto answer = client.Localize(keyframes, q.walk->header.camera);
     t.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     if (!answer.ok()) Die(answer.status().ToString());
-    Score(*answer, q, points, inside, &t);
+    Score(*answer, q, truth, inside, &t);
   }
   return t;
 }
 
 // TrackSession over whole walks: the answer after each keyframe, scored from the 5th on.
 Tally RunTracking(exomap::client::LocalizationClient& client, const std::vector<Walk>& walks,
-                  const MapPoints& points) {
+                  const MapTruth& truth) {
   Tally t;
   t.name = "TrackSession (kf >= 5)";
   const auto start = Clock::now();
@@ -262,7 +182,7 @@ Tally RunTracking(exomap::client::LocalizationClient& client, const std::vector<
       ++sent;
       if (i < 4) continue;
       t.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent_at).count());
-      Score(*answer, Query{&walk, {i}}, points, true, &t);
+      Score(*answer, Query{&walk, {i}}, truth, true, &t);
     }
     if (auto s = stream->Finish(); !s.ok()) Die(s.ToString());
   }
@@ -330,22 +250,24 @@ int main(int argc, char** argv) {
   for (const auto& d : a.map_dirs) for (auto& w : ReadScenario(d)) map_walks.push_back(std::move(w));
   for (const auto& d : a.query_dirs) for (auto& w : ReadScenario(d)) query_walks.push_back(std::move(w));
   for (const auto& d : a.outside_dirs) for (auto& w : ReadScenario(d)) outside_walks.push_back(std::move(w));
-  const MapPoints points = ReadMap(client, map_walks);
-  std::printf("map: %zu aligned vertices\n", points.world.size());
+  auto fetched = MapTruth::Fetch(client, map_walks);
+  if (!fetched.ok()) Die(fetched.status().ToString());
+  const MapTruth& truth = *fetched;
+  std::printf("map: %zu vertices with ground truth\n", truth.size());
 
   exomap::client::LocalizationClient localizer(client.channel(), std::chrono::seconds(30));
   const std::vector<Query> singles = SampleQueries(query_walks, a.count, 1);
   const std::vector<Query> multis = SampleQueries(query_walks, a.count, a.window);
-  RunLocalize(localizer, singles, points, true, "Localize 1 keyframe").Print();
-  RunLocalize(localizer, multis, points, true, "Localize " + std::to_string(a.window) + " keyframes")
+  RunLocalize(localizer, singles, truth, true, "Localize 1 keyframe").Print();
+  RunLocalize(localizer, multis, truth, true, "Localize " + std::to_string(a.window) + " keyframes")
       .Print();
   if (!outside_walks.empty()) {
-    RunLocalize(localizer, SampleQueries(outside_walks, a.count, 1), points, false,
+    RunLocalize(localizer, SampleQueries(outside_walks, a.count, 1), truth, false,
                 "outside, 1 keyframe").Print();
-    RunLocalize(localizer, SampleQueries(outside_walks, a.count, a.window), points, false,
+    RunLocalize(localizer, SampleQueries(outside_walks, a.count, a.window), truth, false,
                 "outside, " + std::to_string(a.window) + " keyframes").Print();
   }
-  RunTracking(localizer, query_walks, points).Print();
+  RunTracking(localizer, query_walks, truth).Print();
   if (!a.store.empty()) RunBaseline(a.store, singles);
   return 0;
 }

@@ -9,8 +9,11 @@ exomap_add_test(integration_malformed_upload_test SOURCES malformed_upload_test.
   LIBS ${daemon_test_libs})
 exomap_add_test(integration_versions_test SOURCES versions_test.cc seeded_store.cc LIBS ${daemon_test_libs})
 exomap_add_test(integration_planning_demo_test SOURCES planning_demo_test.cc LIBS ${daemon_test_libs})
+exomap_add_test(integration_localize_test SOURCES localize_test.cc map_truth.cc
+  LIBS ${daemon_test_libs})
 foreach(t integration_daemon_test integration_crash_test integration_malformed_upload_test
-    integration_versions_test integration_planning_demo_test)
+    integration_versions_test integration_planning_demo_test integration_localize_test)
   add_dependencies(${t} exomapd exomap)
 endforeach()
 add_dependencies(integration_planning_demo_test exomap-sim)
+add_dependencies(integration_localize_test exomap-sim)
