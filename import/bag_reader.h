@@ -38,9 +38,10 @@ class BagReader {
   virtual ~BagReader() = default;
   // The bag's topics, sorted by name.
   virtual const std::vector<BagTopic>& topics() const = 0;
-  // Streams the messages of `topic_names` (all topics when empty) from the start, in
-  // non-decreasing log time. Errors name the file, and the topic and message index when a
-  // message is at fault ("talker.mcap: topic /chatter message 3: ...").
+  // Streams the messages of `topic_names` (all topics when empty) from the start: .db3 in
+  // log-time order, MCAP in file order (rosbag2 writes in receive order), each topic's log
+  // times non-decreasing or "timestamps out of order". Errors name the file, and the topic
+  // and message index when a message is at fault ("talker.mcap: topic /chatter message 3").
   virtual core::Status Read(const std::set<std::string>& topic_names,
                             const MessageVisitor& visit) = 0;
   // The file(s) read, for messages.

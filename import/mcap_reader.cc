@@ -49,6 +49,13 @@ std::string Cursor::String() {
 
 std::string Cursor::Rest() { return Bytes(remaining()); }
 
+std::string_view Cursor::View(uint64_t n) {
+  if (!Need(n)) return {};
+  std::string_view v(data_ + pos_, n);
+  pos_ += n;
+  return v;
+}
+
 }  // namespace mcap
 
 namespace {
@@ -71,6 +78,7 @@ struct Pass {
   std::map<std::string, int64_t> count;
   std::map<std::string, int64_t> last_time;
   bool data_end = false;
+  mcap::Buffer record, chunk;  // reused between records: no allocation per message
 };
 
 class McapReader : public BagReader {
@@ -87,9 +95,9 @@ class McapReader : public BagReader {
   Status Fail(const std::string& message) const { return InvalidArgument(Name() + ": " + message); }
   // Streams every record after the magic through HandleRecord until DataEnd or the footer.
   Status RunPass(Pass* pass);
-  Status HandleRecord(uint8_t opcode, const std::string& body, uint64_t offset, Pass* pass);
-  Status HandleChunk(const std::string& body, uint64_t offset, Pass* pass);
-  Status HandleMessage(const std::string& body, uint64_t offset, Pass* pass);
+  Status HandleRecord(uint8_t opcode, std::string_view body, uint64_t offset, Pass* pass);
+  Status HandleChunk(std::string_view body, uint64_t offset, Pass* pass);
+  Status HandleMessage(std::string_view body, uint64_t offset, Pass* pass);
   // Reads channels, schemas and per-channel counts from the summary; false if there is none
   // usable (the caller then scans the file).
   bool LoadSummary();
@@ -250,7 +258,7 @@ Status McapReader::RunPass(Pass* pass) {
   return Status::Ok();
 }
 
-Status McapReader::HandleRecord(uint8_t opcode, const std::string& body, uint64_t offset,
+Status McapReader::HandleRecord(uint8_t opcode, std::string_view body, uint64_t offset,
                                 Pass* pass) {
   mcap::Cursor c(body.data(), body.size());
   switch (opcode) {
@@ -284,27 +292,30 @@ Status McapReader::HandleRecord(uint8_t opcode, const std::string& body, uint64_
   }
 }
 
-Status McapReader::HandleChunk(const std::string& body, uint64_t offset, Pass* pass) {
+Status McapReader::HandleChunk(std::string_view body, uint64_t offset, Pass* pass) {
   mcap::Cursor c(body.data(), body.size());
   c.U64(), c.U64();  // message start and end time
   const uint64_t uncompressed_size = c.U64();
   const uint32_t crc = c.U32();
   const std::string compression = c.String();
   const uint64_t n = c.U64();
-  const std::string compressed = c.Bytes(n);
+  const std::string_view compressed = c.View(n);
   const std::string where = "chunk at byte " + std::to_string(offset) + ": ";
   if (!c.ok()) return Fail(where + "malformed (its lengths exceed the record)");
-  auto records = mcap::Decompress(compression, compressed, uncompressed_size);
-  if (!records.ok()) return Fail(where + records.status().message());
+  if (uncompressed_size > mcap::kMaxChunkBytes) {
+    return Fail(where + "claims " + std::to_string(uncompressed_size) + " uncompressed bytes");
+  }
+  char* records = pass->chunk.Reserve(uncompressed_size);
+  Status unpacked = mcap::DecompressInto(compression, compressed, records, uncompressed_size);
+  if (!unpacked.ok()) return Fail(where + unpacked.message());
   if (crc != 0) {
-    const uLong actual = crc32(0L, reinterpret_cast<const Bytef*>(records->data()),
-                               static_cast<uInt>(records->size()));
+    const uLong actual = crc32_z(0L, reinterpret_cast<const Bytef*>(records), uncompressed_size);
     if (actual != crc) return Fail(where + "CRC mismatch: the chunk is corrupt");
   }
-  mcap::Cursor r(records->data(), records->size());
+  mcap::Cursor r(records, uncompressed_size);
   while (r.remaining() > 0) {
     const uint8_t op = r.U8();
-    const std::string inner = r.Bytes(r.U64());
+    const std::string_view inner = r.View(r.U64());
     if (!r.ok()) return Fail(where + "a record inside the chunk is cut off");
     if (op == mcap::kChunk) return Fail(where + "holds a nested chunk");
     EXOMAP_RETURN_IF_ERROR(HandleRecord(op, inner, offset, pass));
@@ -312,7 +323,7 @@ Status McapReader::HandleChunk(const std::string& body, uint64_t offset, Pass* p
   return Status::Ok();
 }
 
-Status McapReader::HandleMessage(const std::string& body, uint64_t offset, Pass* pass) {
+Status McapReader::HandleMessage(std::string_view body, uint64_t offset, Pass* pass) {
   mcap::Cursor c(body.data(), body.size());
   const uint16_t channel_id = c.U16();
   c.U32();  // sequence

@@ -6,7 +6,9 @@
 // "zstd" or "lz4" (LZ4 frame format).
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <string_view>
 
 #include "core/common/status.h"
 
@@ -14,6 +16,8 @@ namespace exomap::import::mcap {
 
 inline constexpr char kMagic[] = "\x89MCAP0\r\n";
 inline constexpr size_t kMagicSize = 8;
+// Largest chunk (uncompressed) the reader accepts.
+inline constexpr uint64_t kMaxChunkBytes = uint64_t{4} << 30;
 
 enum Opcode : uint8_t {
   kHeader = 0x01,
@@ -34,9 +38,10 @@ class Cursor {
   uint16_t U16();
   uint32_t U32();
   uint64_t U64();
-  std::string String();           // uint32 length, then bytes
-  std::string Bytes(uint64_t n);  // n bytes
-  std::string Rest();             // everything left
+  std::string String();               // uint32 length, then bytes
+  std::string Bytes(uint64_t n);      // n bytes
+  std::string Rest();                 // everything left
+  std::string_view View(uint64_t n);  // n bytes, not copied
   bool ok() const { return ok_; }
   size_t remaining() const { return size_ - pos_; }
 
@@ -47,6 +52,26 @@ class Cursor {
   size_t pos_ = 0;
   bool ok_ = true;
 };
+
+// A byte buffer that grows without zero-filling and keeps its memory between uses.
+class Buffer {
+ public:
+  char* Reserve(uint64_t n) {
+    if (n > capacity_) {
+      data_.reset(new char[n]);
+      capacity_ = n;
+    }
+    return data_.get();
+  }
+
+ private:
+  std::unique_ptr<char[]> data_;
+  uint64_t capacity_ = 0;
+};
+
+// Decompresses a chunk's records into out[0, uncompressed_size) (see Decompress below).
+core::Status DecompressInto(const std::string& compression, std::string_view data, char* out,
+                            uint64_t uncompressed_size);
 
 // Decompresses a chunk's records. `compression` is "", "zstd" or "lz4"; any other is an
 // "unknown compression" error. The output must be exactly `uncompressed_size` bytes.

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <tuple>
@@ -16,6 +17,7 @@ namespace {
 constexpr double kDepthScale = 1000.0;  // depth.png in millimetres
 constexpr size_t kFloorPointsPerKeyframe = 1500;
 constexpr size_t kMaxFloorPoints = 300000;
+constexpr float kFloorSampleRange = 3.0f;  // metres from the base
 
 core::StatusOr<std::string> EncodePng(const cv::Mat& image, const std::string& what) {
   std::vector<uchar> buffer;
@@ -124,7 +126,15 @@ SessionBuilder::SessionBuilder(const ImportOptions& options, const core::CameraC
                                std::string device, std::string id_text)
     : options_(options) {
   core::SessionHeader& h = session_.header;
-  h.id = UuidFromText(id_text);
+  // The options that change the bundle are part of the id: another selection of keyframes
+  // is another session, not a conflicting upload of the same one.
+  char opts[256];
+  std::snprintf(opts, sizeof(opts), "|kf %g %g %g|cloud %d %g %g %g|gravity %d %g|%s",
+                options.keyframes.distance, options.keyframes.rotation_deg,
+                options.keyframes.interval, options.cloud.stride, options.cloud.min_depth,
+                options.cloud.max_depth, options.cloud.voxel_size, int(options.gravity.align),
+                options.gravity.max_tilt_deg, options.labels_csv.c_str());
+  h.id = UuidFromText(id_text + opts + options.name);
   h.name = options.name;
   h.device = std::move(device);
   h.camera = camera;
@@ -163,9 +173,15 @@ core::Status SessionBuilder::Add(const KeyframeInput& in) {
     k.right_png = std::move(*right);
   }
   k.cloud = CloudFromDepth(in.depth, h.camera, options_.cloud);
-  const size_t step = std::max<size_t>(1, k.cloud.size() / kFloorPointsPerKeyframe);
-  for (size_t i = 0; i < k.cloud.size() && floor_sample_.size() < kMaxFloorPoints; i += step) {
-    floor_sample_.push_back(in.T_m_b * k.cloud[i].cast<double>());
+  // The floor sample keeps near points only: depth error grows with distance (stereo: with
+  // its square), and a far floor tilts the fitted plane.
+  std::vector<Eigen::Vector3f> near;
+  for (const Eigen::Vector3f& p : k.cloud) {
+    if (p.norm() <= kFloorSampleRange) near.push_back(p);
+  }
+  const size_t step = std::max<size_t>(1, near.size() / kFloorPointsPerKeyframe);
+  for (size_t i = 0; i < near.size() && floor_sample_.size() < kMaxFloorPoints; i += step) {
+    floor_sample_.push_back(in.T_m_b * near[i].cast<double>());
   }
   h.vertices.push_back(v);
   covariances_.push_back(in.pose_covariance);

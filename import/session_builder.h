@@ -47,7 +47,8 @@ std::string UuidFromText(const std::string& text);
 
 class SessionBuilder {
  public:
-  // `device` names the source ("rosbag2 /camera/color/image_raw"); `id_text` seeds the id.
+  // `device` names the source ("rosbag2 /camera/color/image_raw"); `id_text` (the source)
+  // and the options that shape the bundle seed the id.
   SessionBuilder(const ImportOptions& options, const core::CameraCalibration& camera,
                  std::string device, std::string id_text);
 

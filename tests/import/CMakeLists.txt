@@ -20,3 +20,6 @@ exomap_add_test(exomap_import_merge_test
   SOURCES kinect5_merge_test.cc
   LIBS exomap_test_daemon exomap_client nlohmann_json::nlohmann_json)
 add_dependencies(exomap_import_merge_test exomapd exomap)
+
+# Not part of ctest: EXOMAP_BENCH_BAG=... build/bench/exomap_import_bench (docs/benchmarks.md).
+exomap_add_benchmark(exomap_import_bench SOURCES import_bench.cc LIBS exomap_import)

@@ -118,11 +118,15 @@ TEST(FramesImport, Kinect5AsTwoSessions) {
     o.first_frame = first;
     o.last_frame = last;
     o.gravity.align = true;  // the Kinect world frame is not level (see below)
+    o.labels_csv = (tmp / "labels.csv").string();
+    std::ofstream(o.labels_csv) << "start,end,label\n1,2.5,hall\n3,5,dining\n";
     auto s = ImportFrames(f, o);
     ASSERT_TRUE(s.ok()) << s.status().ToString();
     ASSERT_EQ(int(s->keyframes.size()), last - first + 1);
     EXPECT_TRUE(WriteAndValidate(*s, "k5_" + std::to_string(first)).ok());
     EXPECT_DOUBLE_EQ(s->header.vertices[0].timestamp, first);
+    EXPECT_EQ(s->header.vertices[0].label, first == 1 ? "hall" : "dining");
+    EXPECT_EQ(s->header.vertices.back().label, "dining");
     // The base pose is the camera pose with the mount taken off, then rotated to gravity:
     // relative poses are the trajectory's.
     auto trajectory = core::ReadTum(f.trajectory);
