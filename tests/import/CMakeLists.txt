@@ -17,7 +17,7 @@ exomap_add_test(exomap_import_rosbag2_test
 
 # A real exomapd and the real CLI on the Kinect frames (tests/integration's DaemonProcess).
 exomap_add_test(exomap_import_merge_test
-  SOURCES kinect5_merge_test.cc
+  SOURCES fixture_bags.cc kinect5_merge_test.cc
   LIBS exomap_test_daemon exomap_client nlohmann_json::nlohmann_json)
 add_dependencies(exomap_import_merge_test exomapd exomap)
 

@@ -6,6 +6,7 @@
 // The second session (two keyframes) is not asserted to merge: the merge keeps an
 // inter-session edge only when at least 3 agree (core/merge EdgeConsistencyOptions::
 // min_support) and yields at most one per keyframe; the test prints what the daemon said.
+// Also here: the CLI's `bundle import rosbag2` on a generated bag (RunBinary lives here).
 
 #include <gtest/gtest.h>
 
@@ -139,6 +140,33 @@ TEST(Kinect5Merge, TwoImportedSessionsUploadAndRegisterAsPoseTxtSays) {
     }
   }
   EXPECT_GE(registered, 2);
+}
+
+// The CLI on a generated bag: it says which topics it picked, writes a bundle that
+// `exomap bundle validate` accepts, and fails with exit status 1 naming a missing topic.
+TEST(BundleImportCli, Rosbag2PicksTopicsWritesAValidBundleAndNamesMissingTopics) {
+  std::string why;
+  const fs::path bags = testing::FixtureBags(&why);
+  if (bags.empty()) GTEST_SKIP() << "no generated ROS 2 bags: " << why;
+  exomap::testing::TempDir tmp;
+  const fs::path out = tmp.path() / "bundle";
+  CommandResult imported =
+      RunBinary("exomap", {"bundle", "import", "rosbag2", (bags / "loop_pairs_db3").string(),
+                           "--out", out.string(), "--keyframe-interval", "0", "--name", "loops"});
+  ASSERT_EQ(imported.exit_code, 0) << imported.err;
+  for (const char* line : {"colour:      /cam0/image_raw\n", "right:       /cam1/image_raw",
+                           "odometry:    /odom\n", "imu:         /imu0\n"}) {
+    EXPECT_NE(imported.err.find(line), std::string::npos) << line << " in\n" << imported.err;
+  }
+  EXPECT_NE(imported.out.find("4 keyframes, 3 odometry edges"), std::string::npos) << imported.out;
+  CommandResult valid = RunBinary("exomap", {"bundle", "validate", out.string()});
+  EXPECT_EQ(valid.exit_code, 0) << valid.err;
+  CommandResult missing =
+      RunBinary("exomap", {"bundle", "import", "rosbag2", (bags / "loop_pairs_mcap_zstd").string(),
+                           "--out", (tmp.path() / "none").string(), "--odom-topic", "/wheel_odom"});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("missing topic /wheel_odom (--odom-topic)"), std::string::npos)
+      << missing.err;
 }
 
 }  // namespace
