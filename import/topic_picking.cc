@@ -1,5 +1,7 @@
 #include "import/topic_picking.h"
 
+#include <algorithm>
+
 #include "import/ros_messages.h"
 
 namespace exomap::import {
@@ -59,9 +61,13 @@ void PickImages(const BagReader& bag, Rosbag2Options* t) {
   }
   if (t->color_topic.empty() && !colour.empty()) {
     t->color_topic = colour.front();
+    // The first hint that any topic's name contains decides.
     for (const char* hint : {"color", "rgb", "left", "cam0"}) {
-      for (const std::string& c : colour) {
-        if (Contains(c, hint) && t->color_topic == colour.front()) t->color_topic = c;
+      auto it = std::find_if(colour.begin(), colour.end(),
+                             [&](const std::string& c) { return Contains(c, hint); });
+      if (it != colour.end()) {
+        t->color_topic = *it;
+        break;
       }
     }
   }
@@ -90,8 +96,13 @@ core::Status PickTopics(const BagReader& bag, Rosbag2Options* t,
   }
   const bool stereo_given = !t->right_topic.empty(), depth_given = !t->depth_topic.empty();
   PickImages(bag, t);
-  if (depth_given && !stereo_given) t->right_topic.clear();  // depth given: no stereo needed
-  if (!depth_given && !t->depth_topic.empty()) t->right_topic.clear();  // RGB-D over stereo
+  // One source of depth: a given right topic means stereo, otherwise depth wins over a
+  // right image that was only picked by name.
+  if (stereo_given && !depth_given) t->depth_topic.clear();
+  if (!stereo_given && !t->depth_topic.empty()) t->right_topic.clear();
+  if (stereo_given && depth_given) {
+    return core::InvalidArgument("give either --depth-topic or --right-topic, not both");
+  }
   if (t->color_topic.empty()) {
     return core::NotFound(bag.description() + ": missing topic: no " + kImageType +
                           " topic for the colour image (--color-topic)");
