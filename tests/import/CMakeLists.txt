@@ -4,6 +4,7 @@ exomap_add_test(exomap_import_test
     bag_reader_test.cc
     cdr_test.cc
     session_builder_test.cc
+    topic_picking_test.cc
     mcap_bad_input_test.cc
   LIBS exomap_import yaml-cpp SQLite::SQLite3)
 
