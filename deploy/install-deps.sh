@@ -16,13 +16,18 @@ PACKAGES=(
   libsqlite3-dev libspdlog-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libssl-dev zlib1g-dev
   # MCAP chunk decompression (bundle import of ROS 2 bags)
   libzstd-dev liblz4-dev
-  # the importer tests' fixture generator (tests/import/fixtures, npm packages)
-  nodejs npm
   # the daemon's allocator (returns freed octree memory to the system)
   libjemalloc-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+
+# The importer tests' fixture generator (tests/import/fixtures, npm packages) needs node and
+# npm; any install of them will do (a NodeSource nodejs provides npm itself and conflicts
+# with Debian's npm package), so Debian's are added only when neither command exists.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for pkg in "${PACKAGES[@]}"; do
