@@ -305,16 +305,27 @@ Status ValidateCalibration(const CameraCalibration& camera, const UploadLimits& 
   return CheckCalibration(camera, limits);
 }
 
-Status ValidateQueryImages(const std::string& color_png, const std::string& depth_png,
-                           const std::string& right_png, const CameraCalibration& camera,
-                           const UploadLimits& limits, const std::string& what) {
-  EXOMAP_RETURN_IF_ERROR(CheckColorPng(color_png, camera, limits, what + ": colour image"));
-  if (!depth_png.empty()) {
-    EXOMAP_RETURN_IF_ERROR(CheckDepthPng(depth_png, camera, limits, what + ": depth image"));
-  }
-  if (!right_png.empty()) {
-    EXOMAP_RETURN_IF_ERROR(CheckColorPng(right_png, camera, limits, what + ": right image"));
-  }
+Status ValidateQueryImageHeaders(const std::string& color_png, const std::string& depth_png,
+                                 const std::string& right_png, const CameraCalibration& camera,
+                                 const UploadLimits& limits, const std::string& what) {
+  auto check = [&](const std::string& png, int bit_depth, bool colour, const std::string& name) {
+    StatusOr<PngInfo> info = ReadPngInfo(png, what + ": " + name);
+    if (!info.ok()) return info.status();
+    EXOMAP_RETURN_IF_ERROR(CheckPngSize(*info, camera, limits, what + ": " + name));
+    const bool type_ok = colour ? (info->color_type == 0 || info->color_type == 2 ||
+                                   info->color_type == 6)
+                                : info->color_type == 0;
+    if (info->bit_depth != bit_depth || !type_ok) {
+      return Invalid(what + ": " + name,
+                     "is " + std::to_string(info->bit_depth) + "-bit " +
+                         ColorTypeName(info->color_type) + ", must be " +
+                         (colour ? "8-bit grey, RGB or RGBA" : "16-bit single channel"));
+    }
+    return Status::Ok();
+  };
+  EXOMAP_RETURN_IF_ERROR(check(color_png, 8, true, "colour image"));
+  if (!depth_png.empty()) EXOMAP_RETURN_IF_ERROR(check(depth_png, 16, false, "depth image"));
+  if (!right_png.empty()) EXOMAP_RETURN_IF_ERROR(check(right_png, 8, true, "right image"));
   return Status::Ok();
 }
 

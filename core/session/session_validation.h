@@ -58,11 +58,13 @@ Status ValidateKeyframe(const Keyframe& keyframe, const CameraCalibration& camer
 // Checks a calibration alone (as ValidateSessionMetadata does for a session's camera).
 Status ValidateCalibration(const CameraCalibration& camera, const UploadLimits& limits = {});
 
-// Checks a localization query's images as ValidateKeyframe checks a keyframe's: the 8-bit
-// colour PNG is required, the depth and right PNGs optional. Errors start with `what`.
-Status ValidateQueryImages(const std::string& color_png, const std::string& depth_png,
-                           const std::string& right_png, const CameraCalibration& camera,
-                           const UploadLimits& limits, const std::string& what);
+// Checks a localization query's PNGs from their headers alone (nothing is decoded here:
+// the caller decodes what it uses): the 8-bit colour image is required, the 16-bit depth and
+// the right image optional, each of the camera's size within the limits. Errors start with
+// `what`.
+Status ValidateQueryImageHeaders(const std::string& color_png, const std::string& depth_png,
+                                 const std::string& right_png, const CameraCalibration& camera,
+                                 const UploadLimits& limits, const std::string& what);
 
 // Checks a whole session: a valid header and exactly one valid keyframe per vertex.
 Status ValidateSession(const Session& session, const UploadLimits& limits = {});

@@ -71,8 +71,8 @@ core::StatusOr<core::localization::QueryKeyframe> FromProto(const v1::QueryKeyfr
                                                            int index, bool need_odometry,
                                                            const core::UploadLimits& limits) {
   const std::string what = "keyframe " + std::to_string(index);
-  EXOMAP_RETURN_IF_ERROR(core::ValidateQueryImages(in.color_image(), in.depth_image(),
-                                                   in.right_image(), camera, limits, what));
+  EXOMAP_RETURN_IF_ERROR(core::ValidateQueryImageHeaders(in.color_image(), in.depth_image(),
+                                                         in.right_image(), camera, limits, what));
   if (need_odometry && !in.has_t_odom_base()) {
     return core::InvalidArgument(what + ": t_odom_base is required (several keyframes are "
                                  "placed relative to each other by their odometry poses)");

@@ -12,8 +12,8 @@
 namespace exomap::convert {
 
 // Decodes and checks one query keyframe taken with `camera`: PNG images of the camera's size
-// (checked from the PNG header before decoding), the colour image as grey, and T_odom_base
-// (required when `need_odometry`). Errors are InvalidArgument or ResourceExhausted naming
+// (checked from their headers), the colour image decoded as grey (the depth and right images
+// are not used, so not decoded), and T_odom_base (required when `need_odometry`). Errors are InvalidArgument or ResourceExhausted naming
 // keyframe `index`.
 core::StatusOr<core::localization::QueryKeyframe> FromProto(const v1::QueryKeyframe& in,
                                                            const core::CameraCalibration& camera,
