@@ -79,8 +79,8 @@ bool Supported(const std::vector<PoseHypothesis>& h, const std::vector<int>& mem
   if (static_cast<int>(members.size()) < options.min_agreeing &&
       strongest < options.strong_inliers) {
     *why = "a single registration with " + std::to_string(strongest) + " inliers (needed " +
-           std::to_string(options.strong_inliers) + ", or " +
-           std::to_string(options.min_agreeing) + " agreeing registrations)";
+           std::to_string(options.strong_inliers) + ", or " + std::to_string(options.min_agreeing) +
+           " agreeing registrations)";
     return false;
   }
   return true;
@@ -108,7 +108,8 @@ bool Agree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, const FusionO
            double distance) {
   return (a.translation() - b.translation()).norm() <=
              options.agree_translation + 3 * options.drift_per_metre * distance &&
-         RotationAngle(a, b) <= options.agree_rotation + 3 * options.rotation_drift_per_metre * distance;
+         RotationAngle(a, b) <=
+             options.agree_rotation + 3 * options.rotation_drift_per_metre * distance;
 }
 
 void WeightedMean(const std::vector<Eigen::Isometry3d>& poses,
@@ -142,25 +143,27 @@ FusedPose FuseHypotheses(const std::vector<PoseHypothesis>& h, int keyframes_que
     out.reason = "no query keyframe registered against the map";
     return out;
   }
-  // The centre most hypotheses agree with; ties go to the larger inlier sum.
+  // Every hypothesis's cluster, computed once: the centre is the one most others agree
+  // with (ties: the larger inlier sum); the others are the candidate rivals.
+  std::vector<std::vector<int>> clusters;
+  for (int i = 0; i < static_cast<int>(h.size()); ++i)
+    clusters.push_back(ClusterAround(h, i, options));
   int best = 0;
-  std::vector<int> best_members = ClusterAround(h, 0, options);
   for (int i = 1; i < static_cast<int>(h.size()); ++i) {
-    std::vector<int> members = ClusterAround(h, i, options);
-    if (members.size() > best_members.size() ||
-        (members.size() == best_members.size() &&
-         InlierSum(h, members) > InlierSum(h, best_members))) {
+    if (clusters[i].size() > clusters[best].size() ||
+        (clusters[i].size() == clusters[best].size() &&
+         InlierSum(h, clusters[i]) > InlierSum(h, clusters[best]))) {
       best = i;
-      best_members = std::move(members);
     }
   }
+  std::vector<int> best_members = clusters[best];
   std::sort(best_members.begin(), best_members.end(),
             [&](int a, int b) { return h[a].inliers > h[b].inliers; });
   const int best_inliers = InlierSum(h, best_members);
   // A rival: a hypothesis outside the best cluster whose own cluster has comparable support.
   for (int i = 0; i < static_cast<int>(h.size()); ++i) {
     if (std::find(best_members.begin(), best_members.end(), i) != best_members.end()) continue;
-    const std::vector<int> rival = ClusterAround(h, i, options);
+    const std::vector<int>& rival = clusters[i];
     const int rival_inliers = InlierSum(h, rival);
     const bool shares = std::any_of(rival.begin(), rival.end(), [&](int r) {
       return std::find(best_members.begin(), best_members.end(), r) != best_members.end();
@@ -170,8 +173,8 @@ FusedPose FuseHypotheses(const std::vector<PoseHypothesis>& h, int keyframes_que
           (h[i].T_map_odom.translation() - h[best].T_map_odom.translation()).norm();
       out.failure = FusionFailure::kAmbiguous;
       out.reason = "two places fit: " + std::to_string(best_inliers) + " and " +
-                   std::to_string(rival_inliers) + " inliers, " + std::to_string(apart).substr(0, 5) +
-                   " m apart";
+                   std::to_string(rival_inliers) + " inliers, " +
+                   std::to_string(apart).substr(0, 5) + " m apart";
       return out;
     }
   }
@@ -188,8 +191,8 @@ FusedPose FuseHypotheses(const std::vector<PoseHypothesis>& h, int keyframes_que
     Matrix6d c = h[i].covariance;
     const double t = options.drift_per_metre * h[i].distance_to_newest;
     const double r = options.rotation_drift_per_metre * h[i].distance_to_newest;
-    c.diagonal() += (Eigen::Matrix<double, 6, 1>() << t * t, t * t, t * t, r * r, r * r, r * r)
-                        .finished();
+    c.diagonal() +=
+        (Eigen::Matrix<double, 6, 1>() << t * t, t * t, t * t, r * r, r * r, r * r).finished();
     covariances.push_back(c);
   }
   WeightedMean(poses, covariances, &out.T_map_odom, &out.covariance);
