@@ -8,6 +8,7 @@ add_library(exomap_server STATIC
   services.cc
   merge_job.cc
   merge_job_admin.cc
+  memory_release.cc
   merge_queue.cc
   handlers/map_handlers.cc
   handlers/navigation_handlers.cc
@@ -21,10 +22,16 @@ add_library(exomap_server STATIC
   handlers/upload_session_handler.cc
   handlers/version_handlers.cc
   handlers/map_export_handlers.cc
+  client_text.cc
+  auth/roles.cc
+  auth/token_table.cc
+  auth/method_policy.cc
+  auth/authorizer.cc
+  auth/audit_log.cc
 )
 target_link_libraries(exomap_server PUBLIC
   exomap_core exomap_storage exomap_proto exomap_convert
-  gRPC::grpc++ gRPC::grpc++_reflection yaml-cpp spdlog::spdlog)
+  gRPC::grpc++ gRPC::grpc++_reflection yaml-cpp spdlog::spdlog OpenSSL::Crypto)
 
 # jemalloc as the daemon's allocator: OctoMap allocates every octree node on its own, and
 # glibc's malloc kept the freed nodes of each merge's octree copies (RSS 1.1 GB after ten

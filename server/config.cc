@@ -2,9 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <arpa/inet.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
+#include <utility>
+#include <vector>
 
 namespace exomap::server {
 namespace {
@@ -39,7 +44,56 @@ core::Status ReadLimits(const YAML::Node& node, core::UploadLimits* limits) {
   return core::Status::Ok();
 }
 
+// Reads the keys of a nested mapping `section` (e.g. tls) into strings.
+core::Status ReadPaths(const YAML::Node& node, const std::string& section,
+                       const std::vector<std::pair<std::string, std::string*>>& keys) {
+  if (!node.IsMap()) return core::InvalidArgument("config key '" + section + "' must be a mapping");
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string full = section + "." + key;
+    auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; });
+    if (it == keys.end()) return core::InvalidArgument("unknown key '" + full + "'");
+    EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, it->second));
+    if (it->second->empty()) return core::InvalidArgument("config key '" + full + "' is empty");
+  }
+  return core::Status::Ok();
+}
+
+core::Status ReadTls(const YAML::Node& node, TlsConfig* tls) {
+  return ReadPaths(node, "tls",
+                   {{"cert", &tls->cert}, {"key", &tls->key}, {"client_ca", &tls->client_ca}});
+}
+
+core::Status ReadAuth(const YAML::Node& node, AuthConfig* auth) {
+  return ReadPaths(node, "auth",
+                   {{"tokens_file", &auth->tokens_file}, {"audit_log", &auth->audit_log}});
+}
+
+core::Status ValidateSecurity(const ServerConfig& config) {
+  if (config.tls.cert.empty() != config.tls.key.empty()) {
+    return core::InvalidArgument("tls.cert and tls.key must be given together");
+  }
+  if (!config.tls.client_ca.empty() && !config.tls.enabled()) {
+    return core::InvalidArgument("tls.client_ca needs tls.cert and tls.key");
+  }
+  const std::string host = config.listen.substr(0, config.listen.rfind(':'));
+  if (!IsLoopbackHost(host) && (!config.tls.enabled() || config.auth.tokens_file.empty())) {
+    return core::InvalidArgument(
+        "listen address '" + config.listen +
+        "' is reachable from other machines: exomapd serves it only with both TLS "
+        "(tls.cert, tls.key) and tokens (auth.tokens_file); listen on 127.0.0.1 or set both "
+        "(docs/operations.md, Security)");
+  }
+  return core::Status::Ok();
+}
+
 }  // namespace
+
+bool IsLoopbackHost(const std::string& host) {
+  if (host == "localhost" || host == "[::1]" || host == "::1") return true;
+  in_addr v4{};
+  return inet_pton(AF_INET, host.c_str(), &v4) == 1 && (ntohl(v4.s_addr) >> 24) == 127;
+}
 
 std::string DefaultStorePath() {
   if (const char* env = std::getenv("EXOMAP_STORE"); env && *env) return env;
@@ -78,6 +132,8 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
     else if (key == "workers") s = ReadScalar(v, key, &config->workers);
     else if (key == "benchmark_full_replay") s = ReadScalar(v, key, &config->benchmark_full_replay);
+    else if (key == "tls") s = ReadTls(v, &config->tls);
+    else if (key == "auth") s = ReadAuth(v, &config->auth);
     else s = core::InvalidArgument("config " + path + ": unknown key '" + key + "'");
     if (!s.ok()) return core::InvalidArgument("config " + path + ": " + s.message());
   }
@@ -118,7 +174,7 @@ core::Status ValidateConfig(const ServerConfig& config) {
     return core::InvalidArgument("log_level '" + config.log_level +
                                  "' must be one of trace, debug, info, warn, error");
   }
-  return core::Status::Ok();
+  return ValidateSecurity(config);
 }
 
 }  // namespace exomap::server

@@ -10,6 +10,20 @@
 
 namespace exomap::server {
 
+// TLS with gRPC's own credentials (PEM files). Without cert and key exomapd serves plaintext.
+struct TlsConfig {
+  std::string cert;       // server certificate chain
+  std::string key;        // its private key
+  std::string client_ca;  // when set, clients must present a certificate signed by it
+  bool enabled() const { return !cert.empty() || !key.empty(); }
+};
+
+// Roles by bearer token or client certificate (docs/operations.md, "Security").
+struct AuthConfig {
+  std::string tokens_file;  // ROLE NAME SHA256HEX lines; empty: every caller may do everything
+  std::string audit_log;    // admin actions; empty: beside the store (DefaultAuditLogPath)
+};
+
 struct ServerConfig {
   std::string store_path;                      // SQLite file; DefaultStorePath() when empty
   std::string listen = "127.0.0.1:50051";      // host:port; port 0 picks a free one
@@ -24,6 +38,8 @@ struct ServerConfig {
   int64_t map_cache_bytes = 64ll << 20;        // session octrees kept in memory
   bool benchmark_full_replay = false;          // benchmark baseline: re-fold everything
   int workers = 0;                             // keyframes processed at once; 0: every core
+  TlsConfig tls;
+  AuthConfig auth;
 };
 
 // $EXOMAP_STORE if set, else $XDG_DATA_HOME/exomap/exomap.db, else
@@ -34,7 +50,12 @@ std::string DefaultStorePath();
 // the key, so a typo never goes unnoticed.
 core::Status LoadConfigFile(const std::string& path, ServerConfig* config);
 
-// Checks that values are usable (positive limits, host:port form, known log level).
+// True for a listen host that only this machine can reach: 127.0.0.0/8, ::1, localhost.
+bool IsLoopbackHost(const std::string& host);
+
+// Checks that values are usable (positive limits, host:port form, known log level, TLS
+// cert and key together) and that a listen address other machines can reach has both TLS
+// and a tokens file.
 core::Status ValidateConfig(const ServerConfig& config);
 
 }  // namespace exomap::server

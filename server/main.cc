@@ -12,20 +12,26 @@
 #include "server/config.h"
 #include "server/server.h"
 
-// jemalloc (linked into exomapd) reads its options from this symbol: a background thread
-// returns freed pages to the system within a second, so an idle daemon holds what it uses.
-extern "C" const char* malloc_conf = "background_thread:true,dirty_decay_ms:1000,muzzy_decay_ms:0";
+// jemalloc (linked into exomapd) reads its options from this symbol. Freed pages are kept
+// for ten seconds, large allocations included (oversize_threshold:0), so that work done
+// again and again reuses them: SIFT's image pyramids faulted in afresh for every keyframe
+// made extraction twice as slow with a one-second decay. A background thread returns them
+// after that, and the merge worker purges them at once when its queue runs empty
+// (ReleaseFreedMemory), so an idle daemon holds what it uses.
+extern "C" const char* malloc_conf =
+    "background_thread:true,dirty_decay_ms:10000,muzzy_decay_ms:0,oversize_threshold:0";
 
 namespace {
 
 using exomap::server::ServerConfig;
 
-// Blocks SIGINT and SIGTERM in every thread; a dedicated thread waits for them.
-sigset_t BlockShutdownSignals() {
+// Blocks SIGINT, SIGTERM and SIGHUP in every thread; a dedicated thread waits for them.
+sigset_t BlockSignals() {
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   return signals;
 }
@@ -67,7 +73,7 @@ int main(int argc, char** argv) {
   }
   SetUpLogging(config.log_level);
 
-  sigset_t signals = BlockShutdownSignals();
+  sigset_t signals = BlockSignals();
   auto server = exomap::server::ExomapServer::Start(config);
   if (!server.ok()) {
     spdlog::critical("cannot start: {}", server.status().message());
@@ -78,9 +84,12 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   spdlog::info("listening on {}", (*server)->address());
 
+  // SIGHUP re-reads the tokens file; SIGINT or SIGTERM shuts down.
   std::thread signal_waiter([&] {
     int signal_number = 0;
-    sigwait(&signals, &signal_number);
+    while (sigwait(&signals, &signal_number) == 0 && signal_number == SIGHUP) {
+      (*server)->ReloadTokens();
+    }
     spdlog::info("received signal {}", signal_number);
     (*server)->Shutdown();
   });

@@ -6,7 +6,11 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
+#include "server/auth/audit_log.h"
+#include "server/auth/authorizer.h"
 #include "server/map_view.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
@@ -45,9 +49,87 @@ std::pair<core::merge::MergeOptions, core::pipeline::MapLayerOptions> PipelineOp
   return {merge, layers};
 }
 
+// The whole of a PEM file named by config key `key`.
+core::StatusOr<std::string> ReadPem(const std::string& key, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  if (in) text << in.rdbuf();
+  if (!in || in.bad() || text.str().empty()) {
+    return core::FailedPrecondition("config key '" + key + "': cannot read " + path);
+  }
+  return text.str();
+}
+
+// gRPC's TLS credentials for `tls`; client certificates are required and verified against
+// tls.client_ca when it is set.
+core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> TlsCredentials(const TlsConfig& tls) {
+  core::StatusOr<std::string> cert = ReadPem("tls.cert", tls.cert);
+  if (!cert.ok()) return cert.status();
+  core::StatusOr<std::string> key = ReadPem("tls.key", tls.key);
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions options(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+  if (!tls.client_ca.empty()) {
+    core::StatusOr<std::string> ca = ReadPem("tls.client_ca", tls.client_ca);
+    if (!ca.ok()) return ca.status();
+    options.pem_root_certs = *ca;
+    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  }
+  options.pem_key_cert_pairs.push_back({*key, *cert});
+  return grpc::SslServerCredentials(options);
+}
+
+// The credentials of the listening port: TLS when tls.cert is set, else plaintext.
+core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ListenCredentials(
+    const ServerConfig& config) {
+  if (!config.tls.enabled()) return grpc::InsecureServerCredentials();
+  spdlog::info("TLS with {}{}", config.tls.cert,
+               config.tls.client_ca.empty() ? "" : "; client certificates required");
+  return TlsCredentials(config.tls);
+}
+
 }  // namespace
 
 ExomapServer::ExomapServer() = default;
+
+core::Status ExomapServer::StartAuth() {
+  const AuthConfig& auth = ctx_.config.auth;
+  if (!auth.tokens_file.empty()) {
+    core::StatusOr<std::unique_ptr<auth::Authorizer>> authorizer =
+        auth::Authorizer::FromFile(auth.tokens_file);
+    if (!authorizer.ok()) return authorizer.status();
+    authorizer_ = std::move(authorizer).value();
+    spdlog::info("auth: {} tokens and {} certificate names from {}",
+                 authorizer_->table()->token_count(), authorizer_->table()->certificate_count(),
+                 auth.tokens_file);
+  } else {
+    authorizer_ = std::make_unique<auth::Authorizer>();
+    spdlog::info("auth: no tokens file: every caller may call everything (loopback only)");
+  }
+  ctx_.auth = authorizer_.get();
+  const std::string audit_path =
+      auth.audit_log.empty() ? auth::DefaultAuditLogPath(ctx_.config.store_path) : auth.audit_log;
+  core::StatusOr<std::unique_ptr<auth::AuditLog>> audit = auth::AuditLog::Open(audit_path);
+  if (!audit.ok()) return audit.status();
+  audit_log_ = std::move(audit).value();
+  ctx_.audit = audit_log_.get();
+  spdlog::info("audit log {}", audit_path);
+  return core::Status::Ok();
+}
+
+core::Status ExomapServer::ReloadTokens() {
+  core::Status reloaded = authorizer_ ? authorizer_->Reload() : core::Status::Ok();
+  if (!reloaded.ok()) {
+    spdlog::error("SIGHUP: tokens not reloaded, the previous ones stay in force: {}",
+                  reloaded.message());
+  } else if (authorizer_ && authorizer_->enabled()) {
+    spdlog::info("SIGHUP: {} tokens and {} certificate names reloaded from {}",
+                 authorizer_->table()->token_count(), authorizer_->table()->certificate_count(),
+                 ctx_.config.auth.tokens_file);
+  } else {
+    spdlog::info("SIGHUP: no auth.tokens_file configured, nothing to reload");
+  }
+  return reloaded;
+}
 
 core::Status ExomapServer::QueueUnmergedSessions() {
   std::string token;
@@ -72,6 +154,10 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   if (server->ctx_.config.store_path.empty()) server->ctx_.config.store_path = DefaultStorePath();
   const std::string& store_path = server->ctx_.config.store_path;
   EXOMAP_RETURN_IF_ERROR(EnsureParentDirectory(store_path));
+  // Security first: a bad certificate or tokens file fails before the map is loaded.
+  core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = ListenCredentials(config);
+  if (!credentials.ok()) return credentials.status();
+  EXOMAP_RETURN_IF_ERROR(server->StartAuth());
 
   storage::StoreOptions store_options;
   store_options.blob_cache_bytes = config.blob_cache_bytes;
@@ -109,7 +195,11 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int bound_port = 0;
-  builder.AddListeningPort(config.listen, grpc::InsecureServerCredentials(), &bound_port);
+  builder.AddListeningPort(config.listen, *credentials, &bound_port);
+  // Without SO_REUSEPORT gRPC opens exactly the one port asked for: with it, gRPC 1.51 binds
+  // a clone listener per extra poller, and for port 0 each clone got a port of its own that
+  // nobody was told of (issue 15). It also stops another process sharing our port.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
   builder.SetMaxSendMessageSize(static_cast<int>(config.max_message_bytes));
   builder.RegisterService(server->session_service_.get());

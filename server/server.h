@@ -19,6 +19,10 @@ class MapServiceImpl;
 class MergeJob;
 class MergeQueue;
 class MapView;
+namespace auth {
+class Authorizer;
+class AuditLog;
+}  // namespace auth
 
 class ExomapServer {
  public:
@@ -38,14 +42,22 @@ class ExomapServer {
   // Blocks until Shutdown() has completed.
   void Wait();
 
+  // Re-reads auth.tokens_file (SIGHUP): new tokens work and removed ones fail from the next
+  // call on. A bad file keeps the tokens in force; the error says why. Logs either outcome.
+  core::Status ReloadTokens();
+
  private:
   ExomapServer();
   // Queues every stored session whose merge has not ended, in upload order (merges
   // interrupted by a crash or a restart are redone).
   core::Status QueueUnmergedSessions();
+  // Loads the tokens file and opens the audit log, as the config says.
+  core::Status StartAuth();
 
   std::unique_ptr<storage::SqliteStore> store_;
   std::unique_ptr<MapView> map_view_;
+  std::unique_ptr<auth::Authorizer> authorizer_;
+  std::unique_ptr<auth::AuditLog> audit_log_;
   ServiceContext ctx_;
   std::unique_ptr<SessionServiceImpl> session_service_;
   std::unique_ptr<AdminServiceImpl> admin_service_;

@@ -12,6 +12,10 @@ namespace exomap::server {
 class MergeQueue;
 class MergeJob;
 class MapView;
+namespace auth {
+class Authorizer;
+class AuditLog;
+}  // namespace auth
 
 struct ServiceContext {
   core::SessionStore* store = nullptr;  // not owned; outlives the server
@@ -19,6 +23,8 @@ struct ServiceContext {
   MergeQueue* merges = nullptr;         // not owned; merges run here, never on RPC threads
   MapView* map_view = nullptr;          // not owned; the snapshot queries are answered from
   MergeJob* merge_job = nullptr;        // not owned; touch only inside merges->RunExclusive
+  auth::Authorizer* auth = nullptr;     // not owned; null: every caller may call everything
+  auth::AuditLog* audit = nullptr;      // not owned; null: admin actions are not recorded
   ServerConfig config;
   std::atomic<bool> shutting_down{false};  // set on SIGTERM: new uploads are refused
 };

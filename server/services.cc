@@ -3,9 +3,14 @@
 #include <spdlog/spdlog.h>
 
 #include <exception>
+#include <string>
+#include <string_view>
 
-#include "server/handlers/map_export_handlers.h"
+#include "server/auth/audit_log.h"
+#include "server/auth/authorizer.h"
+#include "server/auth/method_policy.h"
 #include "server/handlers/localization_handlers.h"
+#include "server/handlers/map_export_handlers.h"
 #include "server/handlers/map_handlers.h"
 #include "server/handlers/navigation_handlers.h"
 #include "server/handlers/session_handlers.h"
@@ -17,112 +22,162 @@ namespace {
 
 // Runs a handler; an exception escaping it is a bug, reported as INTERNAL, never a crash.
 template <typename Fn>
-grpc::Status Guard(const char* rpc_name, Fn&& fn) {
+grpc::Status RunCaught(std::string_view method, Fn&& fn) {
   try {
     return fn();
   } catch (const std::exception& e) {
-    spdlog::error("{}: unexpected exception: {}", rpc_name, e.what());
+    spdlog::error("{}: unexpected exception: {}", auth::ShortMethodName(method), e.what());
     return grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what());
   }
 }
+
+// Every RPC goes through here: the caller's role is checked against `method`'s policy
+// (server/auth/method_policy.cc) before the handler runs; a denied call never reaches it.
+template <typename Fn>
+grpc::Status Guard(ServiceContext& ctx, grpc::ServerContext* rpc, std::string_view method,
+                   Fn&& fn) {
+  const auth::Decision decision = auth::AuthorizeCall(ctx.auth, *rpc, method);
+  if (!decision.allowed()) return decision.status;
+  return RunCaught(method, fn);
+}
+
+// Guard for the admin actions that change the store: the call, allowed or not, gets a
+// line in the audit log with its main `argument` and how it ended.
+template <typename Fn>
+grpc::Status AuditedGuard(ServiceContext& ctx, grpc::ServerContext* rpc, std::string_view method,
+                          const std::string& argument, Fn&& fn) {
+  const auth::Decision decision = auth::AuthorizeCall(ctx.auth, *rpc, method);
+  const grpc::Status status = decision.allowed() ? RunCaught(method, fn) : decision.status;
+  if (ctx.audit) {
+    ctx.audit->Write({std::string(auth::ShortMethodName(method)), argument, decision.who,
+                      decision.role, rpc->peer(), status});
+  }
+  return status;
+}
+
+constexpr char kSession[] = "/exomap.v1.SessionService/";
+constexpr char kAdmin[] = "/exomap.v1.AdminService/";
+constexpr char kMap[] = "/exomap.v1.MapService/";
+
+std::string Method(const char* service, const char* name) { return std::string(service) + name; }
 
 }  // namespace
 
 grpc::Status SessionServiceImpl::UploadSession(grpc::ServerContext* rpc,
                                                grpc::ServerReader<v1::UploadSessionRequest>* reader,
                                                v1::UploadSessionResponse* response) {
-  return Guard("UploadSession", [&] { return HandleUploadSession(ctx_, rpc, reader, response); });
+  return Guard(ctx_, rpc, Method(kSession, "UploadSession"),
+               [&] { return HandleUploadSession(ctx_, rpc, reader, response); });
 }
 
-grpc::Status SessionServiceImpl::GetSession(grpc::ServerContext*, const v1::GetSessionRequest* request,
+grpc::Status SessionServiceImpl::GetSession(grpc::ServerContext* rpc,
+                                            const v1::GetSessionRequest* request,
                                             v1::GetSessionResponse* response) {
-  return Guard("GetSession", [&] { return HandleGetSession(ctx_, *request, response); });
+  return Guard(ctx_, rpc, Method(kSession, "GetSession"),
+               [&] { return HandleGetSession(ctx_, *request, response); });
 }
 
 grpc::Status SessionServiceImpl::WatchSession(grpc::ServerContext* rpc,
                                               const v1::WatchSessionRequest* request,
                                               grpc::ServerWriter<v1::MergeProgress>* writer) {
-  return Guard("WatchSession", [&] { return HandleWatchSession(ctx_, rpc, *request, writer); });
+  return Guard(ctx_, rpc, Method(kSession, "WatchSession"),
+               [&] { return HandleWatchSession(ctx_, rpc, *request, writer); });
 }
 
-grpc::Status MapServiceImpl::GetTrajectory(grpc::ServerContext*,
+grpc::Status MapServiceImpl::GetTrajectory(grpc::ServerContext* rpc,
                                            const v1::GetTrajectoryRequest* request,
                                            v1::GetTrajectoryResponse* response) {
-  return Guard("GetTrajectory", [&] { return HandleGetTrajectory(ctx_, *request, response); });
+  return Guard(ctx_, rpc, Method(kMap, "GetTrajectory"),
+               [&] { return HandleGetTrajectory(ctx_, *request, response); });
 }
 
 grpc::Status MapServiceImpl::PlanPath(grpc::ServerContext* rpc, const v1::PlanPathRequest* request,
                                       v1::PlanPathResponse* response) {
-  return Guard("PlanPath", [&] { return HandlePlanPath(ctx_, rpc, *request, response); });
+  return Guard(ctx_, rpc, Method(kMap, "PlanPath"),
+               [&] { return HandlePlanPath(ctx_, rpc, *request, response); });
 }
 
 grpc::Status MapServiceImpl::WatchMap(grpc::ServerContext* rpc, const v1::WatchMapRequest* request,
                                       grpc::ServerWriter<v1::MapEvent>* writer) {
-  return Guard("WatchMap", [&] { return HandleWatchMap(ctx_, rpc, *request, writer); });
+  return Guard(ctx_, rpc, Method(kMap, "WatchMap"),
+               [&] { return HandleWatchMap(ctx_, rpc, *request, writer); });
 }
 
-grpc::Status MapServiceImpl::GetElevationMap(grpc::ServerContext*,
+grpc::Status MapServiceImpl::GetElevationMap(grpc::ServerContext* rpc,
                                              const v1::GetElevationMapRequest* request,
                                              v1::GetElevationMapResponse* response) {
-  return Guard("GetElevationMap",
+  return Guard(ctx_, rpc, Method(kMap, "GetElevationMap"),
                [&] { return HandleGetElevationMap(ctx_, *request, response); });
 }
 
-grpc::Status AdminServiceImpl::ListSessions(grpc::ServerContext*,
+grpc::Status AdminServiceImpl::ListSessions(grpc::ServerContext* rpc,
                                             const v1::ListSessionsRequest* request,
                                             v1::ListSessionsResponse* response) {
-  return Guard("ListSessions", [&] { return HandleListSessions(ctx_, *request, response); });
+  return Guard(ctx_, rpc, Method(kAdmin, "ListSessions"),
+               [&] { return HandleListSessions(ctx_, *request, response); });
 }
 
-grpc::Status AdminServiceImpl::DeleteSession(grpc::ServerContext*,
+grpc::Status AdminServiceImpl::DeleteSession(grpc::ServerContext* rpc,
                                              const v1::DeleteSessionRequest* request,
                                              v1::DeleteSessionResponse* response) {
-  return Guard("DeleteSession", [&] { return HandleDeleteSession(ctx_, *request, response); });
+  return AuditedGuard(ctx_, rpc, Method(kAdmin, "DeleteSession"), "id=" + request->id(),
+                      [&] { return HandleDeleteSession(ctx_, *request, response); });
 }
 
-grpc::Status AdminServiceImpl::ListVersions(grpc::ServerContext*,
+grpc::Status AdminServiceImpl::ListVersions(grpc::ServerContext* rpc,
                                             const v1::ListVersionsRequest* request,
                                             v1::ListVersionsResponse* response) {
-  return Guard("ListVersions", [&] { return HandleListVersions(ctx_, *request, response); });
+  return Guard(ctx_, rpc, Method(kAdmin, "ListVersions"),
+               [&] { return HandleListVersions(ctx_, *request, response); });
 }
 
-grpc::Status AdminServiceImpl::Rollback(grpc::ServerContext*, const v1::RollbackRequest* request,
+grpc::Status AdminServiceImpl::Rollback(grpc::ServerContext* rpc,
+                                        const v1::RollbackRequest* request,
                                         v1::RollbackResponse* response) {
-  return Guard("Rollback", [&] { return HandleRollback(ctx_, *request, response); });
+  return AuditedGuard(ctx_, rpc, Method(kAdmin, "Rollback"),
+                      "to_version=" + std::to_string(request->to_version()),
+                      [&] { return HandleRollback(ctx_, *request, response); });
 }
 
-grpc::Status AdminServiceImpl::RemergeSession(grpc::ServerContext*,
+grpc::Status AdminServiceImpl::RemergeSession(grpc::ServerContext* rpc,
                                               const v1::RemergeSessionRequest* request,
                                               v1::RemergeSessionResponse* response) {
-  return Guard("RemergeSession", [&] { return HandleRemergeSession(ctx_, *request, response); });
+  return AuditedGuard(ctx_, rpc, Method(kAdmin, "RemergeSession"), "id=" + request->id(),
+                      [&] { return HandleRemergeSession(ctx_, *request, response); });
 }
 
-grpc::Status AdminServiceImpl::RetrainVocabulary(grpc::ServerContext*,
+grpc::Status AdminServiceImpl::RetrainVocabulary(grpc::ServerContext* rpc,
                                                  const v1::RetrainVocabularyRequest* request,
                                                  v1::RetrainVocabularyResponse* response) {
-  return Guard("RetrainVocabulary",
-               [&] { return HandleRetrainVocabulary(ctx_, *request, response); });
+  return AuditedGuard(ctx_, rpc, Method(kAdmin, "RetrainVocabulary"), "",
+                      [&] { return HandleRetrainVocabulary(ctx_, *request, response); });
 }
 
-grpc::Status MapServiceImpl::GetChanges(grpc::ServerContext*, const v1::GetChangesRequest* request,
+grpc::Status MapServiceImpl::GetChanges(grpc::ServerContext* rpc,
+                                        const v1::GetChangesRequest* request,
                                         v1::GetChangesResponse* response) {
-  return Guard("GetChanges", [&] { return HandleGetChanges(ctx_, *request, response); });
+  return Guard(ctx_, rpc, Method(kMap, "GetChanges"),
+               [&] { return HandleGetChanges(ctx_, *request, response); });
 }
 
-grpc::Status MapServiceImpl::ExportMap(grpc::ServerContext* rpc, const v1::ExportMapRequest* request,
+grpc::Status MapServiceImpl::ExportMap(grpc::ServerContext* rpc,
+                                       const v1::ExportMapRequest* request,
                                        grpc::ServerWriter<v1::MapChunk>* writer) {
-  return Guard("ExportMap", [&] { return HandleExportMap(ctx_, rpc, *request, writer); });
+  return Guard(ctx_, rpc, Method(kMap, "ExportMap"),
+               [&] { return HandleExportMap(ctx_, rpc, *request, writer); });
 }
 
-grpc::Status MapServiceImpl::Localize(grpc::ServerContext*, const v1::LocalizeRequest* request,
+grpc::Status MapServiceImpl::Localize(grpc::ServerContext* rpc, const v1::LocalizeRequest* request,
                                       v1::LocalizeResponse* response) {
-  return Guard("Localize", [&] { return HandleLocalize(ctx_, *request, response); });
+  return Guard(ctx_, rpc, Method(kMap, "Localize"),
+               [&] { return HandleLocalize(ctx_, *request, response); });
 }
 
 grpc::Status MapServiceImpl::TrackSession(
     grpc::ServerContext* rpc,
     grpc::ServerReaderWriter<v1::TrackSessionResponse, v1::TrackSessionRequest>* stream) {
-  return Guard("TrackSession", [&] { return HandleTrackSession(ctx_, rpc, stream); });
+  return Guard(ctx_, rpc, Method(kMap, "TrackSession"),
+               [&] { return HandleTrackSession(ctx_, rpc, stream); });
 }
 
 }  // namespace exomap::server
