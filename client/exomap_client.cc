@@ -41,11 +41,11 @@ core::Status FromGrpcStatus(const grpc::Status& status) {
 }
 
 ExomapClient::ExomapClient(const std::string& address, const ClientOptions& options)
+    : ExomapClient(Connection::To(address), options) {}
+
+ExomapClient::ExomapClient(const Connection& connection, const ClientOptions& options)
     : options_(options) {
-  grpc::ChannelArguments args;
-  args.SetMaxSendMessageSize(static_cast<int>(options.max_message_bytes));
-  args.SetMaxReceiveMessageSize(static_cast<int>(options.max_message_bytes));
-  channel_ = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  channel_ = MakeChannel(connection, options.max_message_bytes);
   sessions_ = v1::SessionService::NewStub(channel_);
   admin_ = v1::AdminService::NewStub(channel_);
   maps_ = v1::MapService::NewStub(channel_);

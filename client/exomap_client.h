@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "client/connection.h"
 #include "core/common/status.h"
 #include "core/store/map_store.h"
 #include "core/session/session.h"
@@ -110,8 +111,11 @@ core::Status FromGrpcStatus(const grpc::Status& status);
 
 class ExomapClient {
  public:
-  // Creates a client for "host:port". Connecting is lazy: the first call reports failures.
+  // Creates a client for "host:port" (plaintext, no token). Connecting is lazy: the first
+  // call reports failures.
   explicit ExomapClient(const std::string& address, const ClientOptions& options = {});
+  // Creates a client for a connection (TLS and token as it says); lazy as above.
+  explicit ExomapClient(const Connection& connection, const ClientOptions& options = {});
 
   // Reads the bundle in `dir` and uploads it, one keyframe in memory at a time. Each file is
   // validated as it is read; on a bad one the upload is cancelled (the server stores

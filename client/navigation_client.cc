@@ -52,13 +52,6 @@ bool IsPermanent(const core::Status& status) {
          status.code() == core::StatusCode::kInternal;
 }
 
-std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address, int64_t max_bytes) {
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(static_cast<int>(max_bytes));
-  args.SetMaxSendMessageSize(static_cast<int>(max_bytes));
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
-}
-
 }  // namespace
 
 const char* PlanStatusName(PlanStatus status) {
@@ -91,7 +84,10 @@ void WatchCanceller::Detach() {
 }
 
 NavigationClient::NavigationClient(const std::string& address, const NavigationOptions& options)
-    : NavigationClient(MakeChannel(address, options.max_message_bytes), options) {}
+    : NavigationClient(Connection::To(address), options) {}
+
+NavigationClient::NavigationClient(const Connection& connection, const NavigationOptions& options)
+    : NavigationClient(MakeChannel(connection, options.max_message_bytes), options) {}
 
 NavigationClient::NavigationClient(std::shared_ptr<grpc::Channel> channel,
                                    const NavigationOptions& options)

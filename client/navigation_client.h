@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "client/connection.h"
 #include "core/common/status.h"
 #include "core/terrain/elevation_map.h"
 #include "exomap/v1/map_service.grpc.pb.h"
@@ -107,6 +108,8 @@ class NavigationClient {
  public:
   // A client for "host:port"; connecting is lazy (the first call reports failures).
   explicit NavigationClient(const std::string& address, const NavigationOptions& options = {});
+  // A client for a connection (TLS and token as it says); lazy as above.
+  explicit NavigationClient(const Connection& connection, const NavigationOptions& options = {});
   // A client on an existing channel (e.g. ExomapClient::channel()).
   explicit NavigationClient(std::shared_ptr<grpc::Channel> channel,
                             const NavigationOptions& options = {});

@@ -43,7 +43,7 @@ core::StatusOr<std::vector<std::vector<Eigen::Vector2d>>> MergedTrajectories(Exo
   return trajectories;
 }
 
-int RunExportElevation(const ExportElevationArgs& args, const std::string& server) {
+int RunExportElevation(const ExportElevationArgs& args, const Connection& server) {
   ExomapClient client(server);
   NavigationClient navigation(client.channel());
   core::StatusOr<ElevationResult> terrain = navigation.GetElevationMap(std::nullopt, args.version);
@@ -66,7 +66,7 @@ int RunExportElevation(const ExportElevationArgs& args, const std::string& serve
 
 }  // namespace
 
-void AddExportElevationCommand(CLI::App& export_command, const std::string* server,
+void AddExportElevationCommand(CLI::App& export_command, const Connection* server,
                                std::function<int()>* action) {
   auto args = std::make_shared<ExportElevationArgs>();
   auto* cmd = export_command.add_subcommand(

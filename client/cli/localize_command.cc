@@ -120,7 +120,7 @@ core::StatusOr<std::vector<LocalizeKeyframe>> QueriesOf(const LocalizeArgs& args
   return queries;
 }
 
-int RunLocalize(const LocalizeArgs& args, const std::string& server) {
+int RunLocalize(const LocalizeArgs& args, const Connection& server) {
   core::CameraCalibration camera;
   auto queries = QueriesOf(args, &camera);
   if (!queries.ok()) return Fail(queries.status());
@@ -138,7 +138,7 @@ int RunLocalize(const LocalizeArgs& args, const std::string& server) {
 
 }  // namespace
 
-void AddLocalizeCommand(CLI::App& app, const std::string* server, std::function<int()>* action) {
+void AddLocalizeCommand(CLI::App& app, const Connection* server, std::function<int()>* action) {
   auto args = std::make_shared<LocalizeArgs>();
   auto* cmd = app.add_subcommand("localize", "Find a keyframe's pose in the map (Localize)");
   auto* color = cmd->add_option("--color", args->color, "colour (or grey) PNG of the keyframe")

@@ -9,6 +9,7 @@
 
 #include "client/bundle/bundle.h"
 #include "client/bundle/synthetic_bundle.h"
+#include "client/cli/connection_flags.h"
 #include "client/cli/eval_command.h"
 #include "client/cli/import_command.h"
 #include "client/cli/localize_command.h"
@@ -26,13 +27,8 @@ int Fail(const core::Status& status) {
   return 1;
 }
 
-std::string DefaultServer() {
-  const char* env = std::getenv("EXOMAP_SERVER");
-  return env && *env ? env : "127.0.0.1:50051";
-}
-
 struct Options {
-  std::string server = DefaultServer();
+  Connection server;  // --server, --tls-*, --token
   bool json = false;
   std::string dir;
   std::string id;
@@ -194,8 +190,7 @@ int main(int argc, char** argv) {
   CLI::App app{"exomap: command-line tool for the exomap map server"};
   app.require_subcommand(1);
   Options o;
-  app.add_option("--server", o.server, "exomapd address HOST:PORT (env EXOMAP_SERVER)")
-      ->capture_default_str();
+  AddConnectionFlags(app, &o.server);
   int (*action)(const Options&) = nullptr;
   std::function<int()> eval_action;
   AddEvalCommands(app, &eval_action);
@@ -254,6 +249,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (exomap::core::Status connection = FinishConnectionFlags(&o.server); !connection.ok()) {
+    std::cerr << "exomap: " << connection.message() << "\n";
+    return 2;
   }
   if (eval_action) return eval_action();
   if (import_action) return import_action();

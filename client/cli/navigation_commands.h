@@ -6,15 +6,17 @@
 #include <functional>
 #include <string>
 
+#include "client/connection.h"
+
 namespace exomap::client {
 
 // Registers `plan --from X,Y (--to X,Y | --to-label LABEL) [--json] [--png FILE]` on `app`;
 // when parsed, *action runs it against *server and returns the exit status (1 also when
 // there is no path).
-void AddPlanCommand(CLI::App& app, const std::string* server, std::function<int()>* action);
+void AddPlanCommand(CLI::App& app, const Connection* server, std::function<int()>* action);
 
 // Registers `elevation DIR [--version N] [--threshold T]` on the `export` subcommand.
-void AddExportElevationCommand(CLI::App& export_command, const std::string* server,
+void AddExportElevationCommand(CLI::App& export_command, const Connection* server,
                                std::function<int()>* action);
 
 }  // namespace exomap::client

@@ -76,7 +76,7 @@ core::Status WritePlanPng(NavigationClient& client, const PlanResult& plan, cons
   return core::terrain::WriteTerrainPng(terrain->map, {}, path, file);
 }
 
-int RunPlan(const PlanArgs& args, const std::string& server) {
+int RunPlan(const PlanArgs& args, const Connection& server) {
   core::StatusOr<Eigen::Vector2d> start = ParsePoint("--from", args.from);
   if (!start.ok()) return Fail(start.status());
   PlanGoal goal = PlanGoal::Label(args.to_label);
@@ -103,7 +103,7 @@ int RunPlan(const PlanArgs& args, const std::string& server) {
 
 }  // namespace
 
-void AddPlanCommand(CLI::App& app, const std::string* server, std::function<int()>* action) {
+void AddPlanCommand(CLI::App& app, const Connection* server, std::function<int()>* action) {
   auto args = std::make_shared<PlanArgs>();
   auto* plan = app.add_subcommand("plan", "Plan a path on the map (PlanPath)");
   plan->add_option("--from", args->from, "start X,Y in the map frame (metres)")->required();

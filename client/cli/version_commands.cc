@@ -189,7 +189,7 @@ int Retrain(ExomapClient& client, const VersionArgs& a) {
 }  // namespace
 
 void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_command,
-                        const std::string* server, std::function<int()>* action) {
+                        const Connection* server, std::function<int()>* action) {
   auto args = std::make_shared<VersionArgs>();
   auto bind = [server, action, args](int (*run)(ExomapClient&, const VersionArgs&)) {
     return [server, action, args, run] {

@@ -7,12 +7,14 @@
 #include <functional>
 #include <string>
 
+#include "client/connection.h"
+
 namespace exomap::client {
 
 // Registers the commands on `app` (and `sessions remerge` on `sessions`, the two exports
 // on `export_command`); when one is parsed, *action runs it against *server and returns
 // the exit status.
 void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_command,
-                        const std::string* server, std::function<int()>* action);
+                        const Connection* server, std::function<int()>* action);
 
 }  // namespace exomap::client

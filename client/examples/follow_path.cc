@@ -10,6 +10,8 @@
 // the bundle ends.
 //
 //   exomap-follow-path --bundle walk/ --to-label office [--speed 1]
+//
+// Against an exomapd with TLS and tokens add --tls-ca ca.pem and EXOMAP_TOKEN (or --token).
 
 #include <CLI/CLI.hpp>
 
@@ -23,6 +25,7 @@
 #include <thread>
 
 #include "client/bundle/bundle.h"
+#include "client/cli/connection_flags.h"
 #include "client/exomap_client.h"
 #include "client/localization_client.h"
 #include "client/navigation_client.h"
@@ -82,7 +85,7 @@ void PrintLocalization(int64_t index, const exomap::client::LocalizeAnswer& answ
 
 // Walks the bundle's keyframes through a Navigator; plans and re-plans from "here" once
 // localized. Returns the exit status: 0 when it was localized at least once.
-int WalkBundle(const std::string& server, const std::string& dir, const PlanGoal& goal,
+int WalkBundle(const exomap::client::Connection& server, const std::string& dir, const PlanGoal& goal,
                double speed) {
   auto header = exomap::client::ReadBundleHeader(dir);
   if (!header.ok()) {
@@ -133,9 +136,10 @@ int WalkBundle(const std::string& server, const std::string& dir, const PlanGoal
 
 int main(int argc, char** argv) {
   CLI::App app{"exomap-follow-path: plan on exomapd's map and re-plan when it changes"};
-  std::string server = "127.0.0.1:50051", from, to, to_label, bundle;
+  exomap::client::Connection server;
+  std::string from, to, to_label, bundle;
   double speed = 0;
-  app.add_option("--server", server, "exomapd address HOST:PORT")->capture_default_str();
+  exomap::client::AddConnectionFlags(app, &server);
   auto* from_opt = app.add_option("--from", from, "start X,Y in the map frame (metres)");
   auto* bundle_opt = app.add_option("--bundle", bundle,
                                     "walk this recorded bundle instead of starting at --from")
@@ -148,6 +152,11 @@ int main(int argc, char** argv) {
   auto* label_opt = app.add_option("--to-label", to_label, "goal place label, e.g. office");
   to_opt->excludes(label_opt);
   CLI11_PARSE(app, argc, argv);
+  if (exomap::core::Status connection = exomap::client::FinishConnectionFlags(&server);
+      !connection.ok()) {
+    std::cerr << "exomap-follow-path: " << connection.message() << "\n";
+    return 2;
+  }
   if (from.empty() == bundle.empty()) {
     std::cerr << "exomap-follow-path: give --from X,Y or --bundle DIR\n";
     return 2;
