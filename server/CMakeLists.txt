@@ -8,7 +8,6 @@ add_library(exomap_server STATIC
   services.cc
   merge_job.cc
   merge_job_admin.cc
-  memory_release.cc
   merge_queue.cc
   handlers/map_handlers.cc
   handlers/navigation_handlers.cc
