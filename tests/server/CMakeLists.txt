@@ -7,3 +7,26 @@ exomap_add_test(server_place_labels_test SOURCES place_labels_test.cc LIBS exoma
 exomap_add_test(server_navigation_convert_test SOURCES convert/navigation_convert_test.cc
   LIBS exomap_convert)
 exomap_add_test(server_merge_queue_test SOURCES merge_queue_test.cc LIBS exomap_server)
+
+# The auth unit tests check the policy table against every service method in proto/, read
+# from a descriptor set protoc makes of all of proto/**/*.proto.
+file(GLOB_RECURSE exomap_all_protos CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/proto/*.proto)
+set(exomap_proto_descriptors ${CMAKE_CURRENT_BINARY_DIR}/all_protos.desc)
+add_custom_command(OUTPUT ${exomap_proto_descriptors}
+  COMMAND protobuf::protoc --proto_path=${CMAKE_SOURCE_DIR}/proto
+    --descriptor_set_out=${exomap_proto_descriptors} ${exomap_all_protos}
+  DEPENDS ${exomap_all_protos}
+  COMMENT "protoc: descriptor set of proto/ for the policy table test")
+add_custom_target(server_auth_test_descriptors DEPENDS ${exomap_proto_descriptors})
+exomap_add_test(server_auth_test SOURCES auth_test.cc LIBS exomap_server)
+target_compile_definitions(server_auth_test PRIVATE
+  EXOMAP_PROTO_DESCRIPTORS="${exomap_proto_descriptors}")
+add_dependencies(server_auth_test server_auth_test_descriptors)
+
+# TLS and roles against a real exomapd with the stock Python grpcio client (Debian's
+# python3-grpcio, python3-protobuf; deploy/install-deps.sh installs them). /usr/bin/python3
+# explicitly: a python3 earlier on PATH (pyenv, venv) may not have Debian's modules.
+add_test(NAME server_security_py COMMAND /usr/bin/python3 -u
+  ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py -v)
+set_tests_properties(server_security_py PROPERTIES TIMEOUT 900 ENVIRONMENT
+  "EXOMAPD=$<TARGET_FILE:exomapd>;EXOMAP_CLI=$<TARGET_FILE:exomap>;EXOMAP_PROTO_DIR=${CMAKE_SOURCE_DIR}/proto;EXOMAP_PY_GEN_DIR=${CMAKE_CURRENT_BINARY_DIR}/security_py_gen")
