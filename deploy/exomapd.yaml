@@ -59,3 +59,25 @@ map_cache_bytes: 67108864
 # Keyframes whose features are extracted, or whose place candidates are registered, at
 # once during a merge. 0 uses every core. The merge's result does not depend on it.
 workers: 0
+
+# TLS with gRPC's own credentials, PEM files (docs/operations.md, "Security", shows how to
+# make them). cert and key go together; without them exomapd serves plaintext. Any listen
+# address other than loopback (127.0.0.0/8, ::1, localhost) is refused unless both tls and
+# auth.tokens_file are set. Read at start; changing them needs a restart.
+# tls:
+#   cert: /etc/exomap/server.pem    # server certificate chain (subjectAltName = the address
+#                                   # clients connect to)
+#   key: /etc/exomap/server.key     # its private key
+#   client_ca: /etc/exomap/ca.pem   # optional: clients must present a certificate signed by
+#                                   # this CA (else the handshake fails)
+
+# Roles. tokens_file holds one "ROLE NAME SHA256HEX" line per token (ROLE controller,
+# uploader or admin; NAME for the audit log; the token's SHA-256, not the token), or
+# "ROLE NAME cn:COMMONNAME" for a verified client certificate; '#' comments. A bad line stops
+# the start naming the line. Re-read on SIGHUP (systemctl reload exomapd); a bad file then
+# keeps the previous tokens. Without tokens_file every caller may call everything.
+# audit_log: one line per DeleteSession, Rollback, RemergeSession and RetrainVocabulary
+# (who, peer, what, when, result). Default: beside the store, <store dir>/<name>.audit.log.
+# auth:
+#   tokens_file: /etc/exomap/tokens
+#   audit_log: /var/lib/exomap/exomap.audit.log
