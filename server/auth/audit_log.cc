@@ -91,7 +91,7 @@ AuditLog::~AuditLog() {
 
 void AuditLog::Write(const AuditRecord& r) {
   const std::string line = UtcNow() + " rpc=" + r.rpc + " arg=\"" + ClientText(r.argument) +
-                           "\" who=\"" + ClientText(r.who) +
+                           "\" who=\"" + (r.who.empty() ? std::string("-") : ClientText(r.who)) +
                            "\" role=" + (r.role ? RoleName(*r.role) : "-") + " peer=\"" +
                            ClientText(r.peer) + "\" status=" + CodeName(r.status.error_code()) +
                            " message=\"" + ClientText(r.status.error_message()) + "\"\n";

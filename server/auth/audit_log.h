@@ -22,7 +22,7 @@ namespace exomap::server::auth {
 struct AuditRecord {
   std::string rpc;       // short method name, e.g. "Rollback"
   std::string argument;  // the main argument, e.g. "session_id=..." (escaped here)
-  std::string who;       // token or certificate NAME
+  std::string who;       // token or certificate NAME; empty (written "-") when unknown
   std::optional<Role> role;
   std::string peer;     // grpc::ServerContext::peer()
   grpc::Status status;  // how the call ended

@@ -237,7 +237,7 @@ TEST(AuditLogTest, AppendsOneEscapedLinePerRecord) {
     ASSERT_TRUE(log.ok());
     (*log)->Write(
         {"Rollback", "to_version=0", "ops", Role::kAdmin, "ipv4:127.0.0.1:1", grpc::Status::OK});
-    (*log)->Write({"DeleteSession", "id=" + std::string(1000, 'x') + "\n\x1b[2J", "exo",
+    (*log)->Write({"DeleteSession", "id=" + std::string(1000, 'x') + "\n\x1b[2J", "",
                    Role::kController, "ipv4:127.0.0.1:2",
                    grpc::Status(grpc::StatusCode::PERMISSION_DENIED, "needs admin")});
   }
@@ -250,6 +250,7 @@ TEST(AuditLogTest, AppendsOneEscapedLinePerRecord) {
                                "peer=\"ipv4:127.0.0.1:1\" status=OK"));
   EXPECT_THAT(second, HasSubstr("status=PERMISSION_DENIED message=\"needs admin\""));
   EXPECT_THAT(second, HasSubstr("...(1008 bytes)"));
+  EXPECT_THAT(second, HasSubstr("who=\"-\" role=controller"));
   EXPECT_EQ(second.find('\x1b'), std::string::npos);
   EXPECT_LT(second.size(), 400u);
   EXPECT_EQ(DefaultAuditLogPath("/var/lib/exomap/exomap.db"), "/var/lib/exomap/exomap.audit.log");
