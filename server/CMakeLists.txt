@@ -7,7 +7,8 @@ add_library(exomap_server STATIC
   server.cc
   services.cc
   merge_job.cc
-  merge_job_admin.cc
+  feature_pool.cc
+  memory_release.cc
   merge_queue.cc
   handlers/map_handlers.cc
   handlers/navigation_handlers.cc

@@ -12,9 +12,14 @@
 #include "server/config.h"
 #include "server/server.h"
 
-// jemalloc (linked into exomapd) reads its options from this symbol: a background thread
-// returns freed pages to the system within a second, so an idle daemon holds what it uses.
-extern "C" const char* malloc_conf = "background_thread:true,dirty_decay_ms:1000,muzzy_decay_ms:0";
+// jemalloc (linked into exomapd) reads its options from this symbol. Freed pages are kept
+// for ten seconds, large allocations included (oversize_threshold:0), so that work done
+// again and again reuses them: SIFT's image pyramids faulted in afresh for every keyframe
+// made extraction twice as slow with a one-second decay. A background thread returns them
+// after that, and the merge worker purges them at once when its queue runs empty
+// (ReleaseFreedMemory), so an idle daemon holds what it uses.
+extern "C" const char* malloc_conf =
+    "background_thread:true,dirty_decay_ms:10000,muzzy_decay_ms:0,oversize_threshold:0";
 
 namespace {
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <future>
 
+#include "server/memory_release.h"
+
 namespace exomap::server {
 
 void ProgressBoard::Publish(const MergeProgressEvent& event) {
@@ -141,8 +143,13 @@ void MergeQueue::Run() {
       failed.done = true;
       board_.Publish(failed);
     }
-    std::lock_guard<std::mutex> lock(mutex_);
-    running_.clear();
+    bool idle = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      running_.clear();
+      idle = queue_.empty() && exclusive_.empty();
+    }
+    if (idle) ReleaseFreedMemory();
   }
 }
 

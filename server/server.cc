@@ -11,6 +11,7 @@
 
 #include "server/auth/audit_log.h"
 #include "server/auth/authorizer.h"
+#include "server/feature_pool.h"
 #include "server/map_view.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
@@ -185,6 +186,8 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
         merge_job->Run(id, board, cancelled);
       });
   server->ctx_.merges = server->merge_queue_.get();
+  server->feature_pool_ = std::make_unique<FeaturePool>(config.workers, merge_options.features);
+  server->ctx_.features = server->feature_pool_.get();
   EXOMAP_RETURN_IF_ERROR(server->QueueUnmergedSessions());
 
   server->session_service_ = std::make_unique<SessionServiceImpl>(server->ctx_);

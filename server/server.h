@@ -64,6 +64,7 @@ class ExomapServer {
   std::unique_ptr<MapServiceImpl> map_service_;
   std::unique_ptr<MergeJob> merge_job_;
   std::unique_ptr<MergeQueue> merge_queue_;
+  std::unique_ptr<FeaturePool> feature_pool_;  // before grpc_server_: uploads use it
   std::unique_ptr<grpc::Server> grpc_server_;
   std::string address_;
 };

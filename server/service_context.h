@@ -9,6 +9,7 @@
 
 namespace exomap::server {
 
+class FeaturePool;
 class MergeQueue;
 class MergeJob;
 class MapView;
@@ -23,6 +24,7 @@ struct ServiceContext {
   MergeQueue* merges = nullptr;         // not owned; merges run here, never on RPC threads
   MapView* map_view = nullptr;          // not owned; the snapshot queries are answered from
   MergeJob* merge_job = nullptr;        // not owned; touch only inside merges->RunExclusive
+  FeaturePool* features = nullptr;      // not owned; null: the merge extracts every feature
   auth::Authorizer* auth = nullptr;     // not owned; null: every caller may call everything
   auth::AuditLog* audit = nullptr;      // not owned; null: admin actions are not recorded
   ServerConfig config;

@@ -34,6 +34,22 @@ StatusOr<cv::Mat> DecodeGrey(const std::string& bytes, const std::string& what) 
   }
 }
 
+StatusOr<recognition::OrbFeatures> OrbOf(const cv::Mat& grey, const FeatureOptions& options,
+                                         const std::string& what) {
+  auto extracted = recognition::ExtractOrb(grey, options.orb);
+  if (!extracted.ok()) {
+    return Status(extracted.status().code(), what + ": " + extracted.status().message());
+  }
+  return extracted;
+}
+
+StatusOr<std::string> SiftBlobOf(const cv::Mat& grey, const FeatureOptions& options,
+                                 const std::string& what) {
+  auto sift = registration::ExtractSift(grey, options.sift);
+  if (!sift.ok()) return Status(sift.status().code(), what + ": " + sift.status().message());
+  return registration::SerializeFeatures(*sift);
+}
+
 // Computes and stores the missing blobs of one keyframe.
 Status ProcessKeyframe(SessionStore& store, const std::string& id, int64_t v,
                        const recognition::Vocabulary* vocabulary, const FeatureOptions& options,
@@ -60,19 +76,17 @@ Status ProcessKeyframe(SessionStore& store, const std::string& id, int64_t v,
     auto grey = DecodeGrey(**color, what);
     if (!grey.ok()) return grey.status();
     if (!has_orb) {
-      auto extracted = recognition::ExtractOrb(*grey, options.orb);
-      if (!extracted.ok())
-        return Status(extracted.status().code(), what + ": " + extracted.status().message());
+      auto extracted = OrbOf(*grey, options, what);
+      if (!extracted.ok()) return extracted.status();
       EXOMAP_RETURN_IF_ERROR(store.PutBlob(id, v, BlobKind::kOrbFeatures,
                                            recognition::SerializeOrbFeatures(*extracted)));
       orb = std::move(*extracted);
       ++stats->orb_computed;
     }
     if (!has_sift) {
-      auto sift = registration::ExtractSift(*grey, options.sift);
-      if (!sift.ok()) return Status(sift.status().code(), what + ": " + sift.status().message());
-      EXOMAP_RETURN_IF_ERROR(
-          store.PutBlob(id, v, BlobKind::kSiftFeatures, registration::SerializeFeatures(*sift)));
+      auto sift = SiftBlobOf(*grey, options, what);
+      if (!sift.ok()) return sift.status();
+      EXOMAP_RETURN_IF_ERROR(store.PutBlob(id, v, BlobKind::kSiftFeatures, *sift));
       ++stats->sift_computed;
     }
   }
@@ -110,6 +124,24 @@ FeatureStats Sum(const std::vector<FeatureStats>& parts) {
 }
 
 }  // namespace
+
+StatusOr<KeyframeFeatureBlobs> ExtractFeatureBlobs(const std::string& color_image,
+                                                   const FeatureOptions& options,
+                                                   const std::string& what) {
+  auto grey = DecodeGrey(color_image, what);
+  if (!grey.ok()) return grey.status();
+  auto orb = OrbOf(*grey, options, what);
+  if (!orb.ok()) return orb.status();
+  auto sift = SiftBlobOf(*grey, options, what);
+  if (!sift.ok()) return sift.status();
+  return KeyframeFeatureBlobs{recognition::SerializeOrbFeatures(*orb), std::move(*sift)};
+}
+
+Status PutFeatureBlobs(SessionStore& store, const std::string& session_id, int64_t vertex_id,
+                       const KeyframeFeatureBlobs& blobs) {
+  EXOMAP_RETURN_IF_ERROR(store.PutBlob(session_id, vertex_id, BlobKind::kOrbFeatures, blobs.orb));
+  return store.PutBlob(session_id, vertex_id, BlobKind::kSiftFeatures, blobs.sift);
+}
 
 StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::string& session_id,
                                                const recognition::Vocabulary* vocabulary,

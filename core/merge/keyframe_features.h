@@ -37,6 +37,24 @@ struct FeatureStats {
   double seconds = 0;
 };
 
+// One keyframe's ORB and SIFT features, serialized as they are stored (kOrbFeatures,
+// kSiftFeatures). They depend on the colour image and the options only, so they can be
+// extracted as soon as a keyframe arrives, before any vocabulary exists.
+struct KeyframeFeatureBlobs {
+  std::string orb;
+  std::string sift;
+};
+
+// Decodes a colour image (PNG or JPEG bytes) and extracts both features, exactly as
+// ComputeKeyframeFeatures would; errors start with `what` (e.g. "vertex 12").
+StatusOr<KeyframeFeatureBlobs> ExtractFeatureBlobs(const std::string& color_image,
+                                                   const FeatureOptions& options,
+                                                   const std::string& what);
+
+// Stores a keyframe's extracted features, so that ComputeKeyframeFeatures keeps them.
+Status PutFeatureBlobs(SessionStore& store, const std::string& session_id, int64_t vertex_id,
+                       const KeyframeFeatureBlobs& blobs);
+
 // For each vertex of the session: stores kOrbFeatures and kSiftFeatures from the colour
 // blob and, when `vocabulary` is given, kBowVector. Blobs already stored are kept as they
 // are (idempotent); each worker loads one keyframe's images at a time. Errors name the vertex

@@ -6,12 +6,16 @@
 
 #include "core/session/session_validation.h"
 #include "server/convert/session_convert.h"
+#include "server/feature_pool.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
 #include "storage/session_digest.h"
 
 namespace exomap::server {
 namespace {
+
+// Features being extracted from the keyframes received so far, by vertex id.
+using PendingFeatures = std::vector<std::pair<int64_t, std::future<FeaturePool::Result>>>;
 
 grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
@@ -34,10 +38,11 @@ grpc::Status ReadHeader(const ServiceContext& ctx,
   return grpc::Status::OK;
 }
 
-// Reads keyframes until the client closes the stream, validating each.
+// Reads keyframes until the client closes the stream, validating each and handing its
+// colour image to the feature pool (when there is one).
 grpc::Status ReadKeyframes(const ServiceContext& ctx, grpc::ServerContext* rpc,
                            grpc::ServerReader<v1::UploadSessionRequest>* reader,
-                           core::Session* session) {
+                           core::Session* session, PendingFeatures* features) {
   std::unordered_set<int64_t> vertex_ids;
   for (const core::Vertex& v : session->header.vertices) vertex_ids.insert(v.id);
   std::unordered_set<int64_t> received;
@@ -65,9 +70,36 @@ grpc::Status ReadKeyframes(const ServiceContext& ctx, grpc::ServerContext* rpc,
     core::Status valid =
         core::ValidateKeyframe(*keyframe, session->header.camera, ctx.config.upload_limits);
     if (!valid.ok()) return ToGrpcStatus(valid);
+    if (ctx.features != nullptr && !keyframe->color_png.empty()) {
+      features->emplace_back(id, ctx.features->Extract("vertex " + std::to_string(id),
+                                                       std::make_shared<const std::string>(
+                                                           keyframe->color_png)));
+    }
     session->keyframes.push_back(std::move(keyframe).value());
   }
   return grpc::Status::OK;
+}
+
+// Stores the features extracted during the upload. Nothing here refuses the upload: a
+// keyframe whose features are missing (an extraction error, a failed write) has them
+// computed again by the merge, which reports any error as the merge's outcome.
+void StoreFeatures(ServiceContext& ctx, const std::string& session_id, PendingFeatures* features) {
+  int stored = 0;
+  for (auto& [vertex_id, future] : *features) {
+    FeaturePool::Result blobs = future.get();
+    if (!blobs.ok()) {
+      spdlog::warn("session {}: features left to the merge: {}", session_id, blobs.status().message());
+      continue;
+    }
+    core::Status put = core::merge::PutFeatureBlobs(*ctx.store, session_id, vertex_id, *blobs);
+    if (!put.ok()) {
+      spdlog::warn("session {}: features of vertex {} not stored: {}", session_id, vertex_id,
+                   put.message());
+      continue;
+    }
+    ++stored;
+  }
+  spdlog::debug("session {}: features of {} keyframes stored with the upload", session_id, stored);
 }
 
 }  // namespace
@@ -79,8 +111,9 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
     return grpc::Status(grpc::StatusCode::UNAVAILABLE, "exomapd is shutting down; retry later");
   }
   core::Session session;
+  PendingFeatures features;
   grpc::Status status = ReadHeader(ctx, reader, &session);
-  if (status.ok()) status = ReadKeyframes(ctx, rpc, reader, &session);
+  if (status.ok()) status = ReadKeyframes(ctx, rpc, reader, &session, &features);
   if (status.ok()) status = ToGrpcStatus(core::ValidateSession(session, ctx.config.upload_limits));
   if (status.ok() && rpc->IsCancelled()) {
     status = grpc::Status(grpc::StatusCode::CANCELLED, "upload cancelled");
@@ -95,7 +128,10 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
     spdlog::warn("upload of session {} not stored: {}", session.header.id, put.status().ToString());
     return ToGrpcStatus(put.status());
   }
-  if (put->summary.state == core::SessionState::kReceived) ctx.merges->Enqueue(put->summary.id);
+  if (put->summary.state == core::SessionState::kReceived) {
+    if (!put->already_stored) StoreFeatures(ctx, put->summary.id, &features);
+    ctx.merges->Enqueue(put->summary.id);
+  }
   convert::ToProto(put->summary, response->mutable_session());
   response->set_already_stored(put->already_stored);
   spdlog::info("session {} '{}' {} ({} vertices, {} keyframes, {} bytes)", put->summary.id,

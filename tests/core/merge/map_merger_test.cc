@@ -271,6 +271,39 @@ TEST_F(MergeTest, FeaturesAreComputedOnceAndKept) {
   EXPECT_EQ(**store().GetBlob(s.header.id, v, BlobKind::kSiftFeatures), kept);
 }
 
+// The daemon extracts features while an upload streams in (ExtractFeatureBlobs) and the
+// merge then keeps them: they must be the blobs the merge would have computed itself.
+TEST_F(MergeTest, FeaturesExtractedAtUploadAreTheOnesTheMergeComputes) {
+  client::SyntheticSessionOptions so;
+  so.keyframes = 2;
+  so.seed = 6;
+  const Session s = client::MakeSyntheticSession(so);
+  ASSERT_TRUE(store().PutSession(s, "digest-upload-features").ok());
+  const Keyframe& k = s.keyframes.front();
+  auto at_upload = ExtractFeatureBlobs(k.color_png, FeatureOptions{}, "vertex 0");
+  ASSERT_TRUE(at_upload.ok()) << at_upload.status().ToString();
+  ASSERT_TRUE(ComputeKeyframeFeatures(store(), s.header.id, nullptr).ok());
+  EXPECT_EQ(**store().GetBlob(s.header.id, k.vertex_id, BlobKind::kOrbFeatures), at_upload->orb);
+  EXPECT_EQ(**store().GetBlob(s.header.id, k.vertex_id, BlobKind::kSiftFeatures), at_upload->sift);
+
+  so.seed = 7;
+  const Session t = client::MakeSyntheticSession(so);
+  ASSERT_TRUE(store().PutSession(t, "digest-upload-features-2").ok());
+  const Keyframe& first = t.keyframes.front();
+  auto extracted = ExtractFeatureBlobs(first.color_png, FeatureOptions{}, "vertex 0");
+  ASSERT_TRUE(extracted.ok());
+  ASSERT_TRUE(PutFeatureBlobs(store(), t.header.id, first.vertex_id, *extracted).ok());
+  auto merged = ComputeKeyframeFeatures(store(), t.header.id, nullptr);
+  ASSERT_TRUE(merged.ok());
+  EXPECT_EQ(merged->orb_present, 1);
+  EXPECT_EQ(merged->sift_present, 1);
+  EXPECT_EQ(merged->sift_computed, 1);
+
+  auto broken = ExtractFeatureBlobs("not an image", FeatureOptions{}, "vertex 7");
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.status().message().find("vertex 7"), std::string::npos);
+}
+
 TEST_F(MergeTest, RebuildGivesTheSameCandidatesAsTheIncrementalIndex) {
   ASSERT_TRUE(result2_->accepted);
   MapMerger rebuilt;

@@ -1,0 +1,187 @@
+// The merge pipeline on a real SQLite store, without gRPC: two simulated walks of the test
+// world's lab merged one after the other, as exomapd's merge worker drives it (merge, commit
+// the outcome, hand it back). What a user would notice: the first walk makes version 1 and
+// trains the vocabulary, the second links to it, any failure leaves the head as it was, and
+// a pipeline reloaded from the store merges exactly as one that never stopped.
+
+#include "core/pipeline/merge_pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+
+#include "tests/core/merge/merge_test_world.h"
+
+namespace exomap::core::pipeline {
+namespace {
+
+namespace mt = merge::testing;
+
+class MergePipelineTest : public ::testing::Test {
+ protected:
+  // The two walks are simulated once into a template store; each test gets a copy.
+  static void SetUpTestSuite() {
+    const sim::World world = sim::testing::TestWorld();
+    auto renderer = sim::Renderer::Create(world);
+    ASSERT_TRUE(renderer.ok()) << renderer.status().ToString();
+    auto store = mt::OpenTempStore("pipeline_template");
+    ASSERT_TRUE(store.ok()) << store.status().ToString();
+    template_ = store->release();
+    SessionStore* st = template_->store.get();
+    auto a = mt::SimulateAndStore(world, **renderer, mt::LabWalk(0), 31, "walk a", st);
+    ASSERT_TRUE(a.ok()) << a.status().ToString();
+    auto b = mt::SimulateAndStore(world, **renderer, mt::LabWalk(1), 32, "walk b", st);
+    ASSERT_TRUE(b.ok()) << b.status().ToString();
+    first_ = new std::string(a->session.header.id);
+    second_ = new std::string(b->session.header.id);
+    template_->store.reset();  // closed: the file holds everything
+  }
+  static void TearDownTestSuite() {
+    delete template_;
+    delete first_;
+    delete second_;
+  }
+
+  void SetUp() override {
+    ASSERT_NE(first_, nullptr);
+    store_ = std::make_unique<mt::TempStore>();
+    store_->path = template_->path.string() + ".copy";
+    std::filesystem::copy_file(template_->path, store_->path,
+                               std::filesystem::copy_options::overwrite_existing);
+    auto opened = storage::SqliteStore::Open(store_->path);
+    ASSERT_TRUE(opened.ok()) << opened.status().ToString();
+    store_->store = std::move(opened).value();
+  }
+
+  SessionStore* sessions() { return store_->store.get(); }
+  MapStore* maps() { return store_->store.get(); }
+
+  std::unique_ptr<MergePipeline> NewPipeline() {
+    merge::MergeOptions options;
+    options.workers = 2;
+    options.features.workers = 2;
+    auto pipeline = MergePipeline::Create(sessions(), maps(), options, MapLayerOptions{});
+    EXPECT_TRUE(pipeline.ok()) << pipeline.status().ToString();
+    return pipeline.ok() ? std::move(pipeline).value() : nullptr;
+  }
+
+  // Merges, commits as the daemon does and accepts; the outcome's session state.
+  SessionState MergeAndCommit(MergePipeline& pipeline, const std::string& id) {
+    std::optional<MergeOutcome> outcome = pipeline.Merge(id, nullptr, not_cancelled_);
+    EXPECT_TRUE(outcome.has_value());
+    if (!outcome) return SessionState::kRejected;
+    EXPECT_FALSE(outcome->rejected) << *outcome->rejected;
+    if (outcome->rejected) return SessionState::kRejected;
+    const merge::MergeResult& r = outcome->result;
+    EXPECT_TRUE(maps()
+                    ->CommitVersion(r.state, id, r.session_state, r.session_reason,
+                                    LayerBlobs(outcome->layers))
+                    .ok());
+    const SessionState state = r.session_state;
+    EXPECT_TRUE(pipeline.Accept(std::move(*outcome)).ok());
+    return state;
+  }
+
+  static mt::TempStore* template_;
+  static std::string* first_;
+  static std::string* second_;
+  std::unique_ptr<mt::TempStore> store_;
+  const std::atomic<bool> not_cancelled_{false};
+};
+
+mt::TempStore* MergePipelineTest::template_ = nullptr;
+std::string* MergePipelineTest::first_ = nullptr;
+std::string* MergePipelineTest::second_ = nullptr;
+
+TEST_F(MergePipelineTest, FirstWalkTrainsTheVocabularyAndBecomesVersionOneOnceAccepted) {
+  std::unique_ptr<MergePipeline> pipeline = NewPipeline();
+  ASSERT_NE(pipeline, nullptr);
+  EXPECT_EQ(pipeline->LocalizationIndexOfHead(), nullptr);  // nothing to localize against yet
+  std::optional<MergeOutcome> outcome = pipeline->Merge(*first_, nullptr, not_cancelled_);
+  ASSERT_TRUE(outcome.has_value());
+  ASSERT_FALSE(outcome->rejected) << *outcome->rejected;
+  EXPECT_EQ(outcome->result.state.version, 1);
+  EXPECT_EQ(outcome->result.session_state, SessionState::kMerged);
+  ASSERT_NE(outcome->layers.lifelong, nullptr);
+  EXPECT_GT(outcome->layers.lifelong->size(), 0u);
+  EXPECT_TRUE(maps()->GetMapBlob(kVocabularyBlob).ok()) << "the first walk trains and stores it";
+  EXPECT_TRUE(pipeline->head().sessions.empty()) << "the head moves only on Accept";
+
+  ASSERT_TRUE(pipeline->Accept(std::move(*outcome)).ok());
+  EXPECT_EQ(pipeline->head().sessions, std::vector<std::string>{*first_});
+  EXPECT_NE(pipeline->head_layers().lifelong, nullptr);
+  auto index = pipeline->LocalizationIndexOfHead();
+  ASSERT_NE(index, nullptr);
+  EXPECT_EQ(index->sessions, std::vector<std::string>{*first_});
+}
+
+TEST_F(MergePipelineTest, SecondWalkLinksToTheFirst) {
+  std::unique_ptr<MergePipeline> pipeline = NewPipeline();
+  ASSERT_NE(pipeline, nullptr);
+  ASSERT_EQ(MergeAndCommit(*pipeline, *first_), SessionState::kMerged);
+  std::optional<MergeOutcome> outcome = pipeline->Merge(*second_, nullptr, not_cancelled_);
+  ASSERT_TRUE(outcome.has_value());
+  ASSERT_FALSE(outcome->rejected) << *outcome->rejected;
+  EXPECT_EQ(outcome->result.session_state, SessionState::kMerged)
+      << outcome->result.session_reason;
+  EXPECT_GT(outcome->result.diagnostics.edges_added, 0);
+  EXPECT_EQ(outcome->result.state.version, 2);
+  EXPECT_EQ(outcome->layers.version, 2);
+}
+
+TEST_F(MergePipelineTest, AFailingStageRejectsWithTheReasonAndLeavesTheHead) {
+  std::unique_ptr<MergePipeline> pipeline = NewPipeline();
+  ASSERT_NE(pipeline, nullptr);
+  ASSERT_EQ(MergeAndCommit(*pipeline, *first_), SessionState::kMerged);
+  const MapState before = pipeline->head();
+
+  std::optional<MergeOutcome> unknown =
+      pipeline->Merge("00000000-0000-4000-8000-000000000000", nullptr, not_cancelled_);
+  ASSERT_TRUE(unknown.has_value());
+  ASSERT_TRUE(unknown->rejected);
+  EXPECT_NE(unknown->rejected->find("00000000-0000-4000-8000-000000000000"), std::string::npos)
+      << *unknown->rejected;
+
+  // A keyframe whose colour image does not decode: the feature stage fails, naming it.
+  ASSERT_TRUE(sessions()->PutBlob(*second_, 0, BlobKind::kColor, "not a png").ok());
+  std::optional<MergeOutcome> broken = pipeline->Merge(*second_, nullptr, not_cancelled_);
+  ASSERT_TRUE(broken.has_value());
+  ASSERT_TRUE(broken->rejected);
+  EXPECT_NE(broken->rejected->find("vertex 0"), std::string::npos) << *broken->rejected;
+
+  EXPECT_EQ(pipeline->head().version, before.version);
+  EXPECT_EQ(pipeline->head().sessions, before.sessions);
+}
+
+TEST_F(MergePipelineTest, ACancelledMergeReturnsNothingAndChangesNothing) {
+  std::unique_ptr<MergePipeline> pipeline = NewPipeline();
+  ASSERT_NE(pipeline, nullptr);
+  const std::atomic<bool> cancelled{true};
+  EXPECT_FALSE(pipeline->Merge(*first_, nullptr, cancelled).has_value());
+  EXPECT_TRUE(pipeline->head().sessions.empty());
+  auto next = maps()->NextVersionNumber();
+  ASSERT_TRUE(next.ok());
+  EXPECT_EQ(*next, 1) << "no version was committed";
+}
+
+TEST_F(MergePipelineTest, APipelineReloadedFromTheStoreMergesAsOneThatNeverStopped) {
+  std::unique_ptr<MergePipeline> running = NewPipeline();
+  ASSERT_NE(running, nullptr);
+  ASSERT_EQ(MergeAndCommit(*running, *first_), SessionState::kMerged);
+  std::unique_ptr<MergePipeline> restarted = NewPipeline();  // reads what the commit stored
+  ASSERT_NE(restarted, nullptr);
+  EXPECT_EQ(restarted->head().sessions, running->head().sessions);
+
+  std::optional<MergeOutcome> a = running->Merge(*second_, nullptr, not_cancelled_);
+  std::optional<MergeOutcome> b = restarted->Merge(*second_, nullptr, not_cancelled_);
+  ASSERT_TRUE(a && b);
+  ASSERT_FALSE(a->rejected || b->rejected);
+  EXPECT_EQ(a->result.session_state, b->result.session_state);
+  EXPECT_EQ(a->result.diagnostics.edges_added, b->result.diagnostics.edges_added);
+  EXPECT_TRUE(a->result.state == b->result.state) << "same poses, edges and sessions";
+  EXPECT_EQ(a->layers.lifelong->size(), b->layers.lifelong->size());
+}
+
+}  // namespace
+}  // namespace exomap::core::pipeline
