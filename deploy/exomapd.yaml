@@ -39,6 +39,11 @@ upload_limits:
   max_image_height: 4096
   max_vertices: 100000       # pose-graph vertices per session
   max_cloud_points: 2000000  # points in one keyframe's submap
+  # What a walk through a building can be; a session beyond them is refused at upload
+  # (INVALID_ARGUMENT naming the vertex or edge), before it can size the map after itself.
+  max_extent_m: 1000         # the vertices' bounding box, along any axis
+  max_path_length_m: 20000   # the whole walk, vertices in time order
+  max_speed_mps: 5           # an odometry edge's length over the time between its vertices (+1 m)
 
 # How many of the newest merged sessions a merge may still move (pose-graph optimisation).
 # Older sessions are settled: held where they are, and their part of the lifelong map is

@@ -37,6 +37,12 @@ core::Status ReadLimits(const YAML::Node& node, core::UploadLimits* limits) {
       EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &limits->max_vertices));
     } else if (key == "max_cloud_points") {
       EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &limits->max_cloud_points));
+    } else if (key == "max_extent_m") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &limits->max_extent_m));
+    } else if (key == "max_path_length_m") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &limits->max_path_length_m));
+    } else if (key == "max_speed_mps") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &limits->max_speed_mps));
     } else {
       return core::InvalidArgument("config: unknown key '" + full + "'");
     }
@@ -151,6 +157,12 @@ core::Status ValidateConfig(const ServerConfig& config) {
   }
   if (config.max_message_bytes <= 0 || config.max_message_bytes > (2047ll << 20)) {
     return core::InvalidArgument("max_message_bytes must be between 1 and 2047 MiB");
+  }
+  const core::UploadLimits& limits = config.upload_limits;
+  if (!(limits.max_extent_m > 0) || !(limits.max_path_length_m > 0) ||
+      !(limits.max_speed_mps > 0)) {
+    return core::InvalidArgument(
+        "upload_limits.max_extent_m, max_path_length_m and max_speed_mps must be positive");
   }
   if (config.max_upload_bytes < config.max_message_bytes) {
     return core::InvalidArgument("max_upload_bytes must be at least max_message_bytes");

@@ -1,6 +1,7 @@
 #include "core/session/session_validation.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -273,7 +274,73 @@ Status ValidateSessionHeader(const SessionHeader& header, const UploadLimits& li
     EXOMAP_RETURN_IF_ERROR(ValidateVertex(v));
   }
   for (const Edge& e : header.edges) EXOMAP_RETURN_IF_ERROR(ValidateEdge(e, ids));
+  return ValidateWalkPlausibility(header, limits);
+}
+
+namespace {
+
+std::string Metres(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f m", m);
+  return buf;
+}
+
+Status CheckExtentAndPath(const SessionHeader& header, const UploadLimits& limits) {
+  std::vector<const Vertex*> by_time;
+  for (const Vertex& v : header.vertices) by_time.push_back(&v);
+  std::stable_sort(by_time.begin(), by_time.end(),
+                   [](const Vertex* a, const Vertex* b) { return a->timestamp < b->timestamp; });
+  Eigen::Vector3d lo = by_time.front()->T_m_b.translation, hi = lo;
+  double path = 0;
+  for (size_t i = 0; i < by_time.size(); ++i) {
+    const Eigen::Vector3d& p = by_time[i]->T_m_b.translation;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    if (i > 0) path += (p - by_time[i - 1]->T_m_b.translation).norm();
+  }
+  const double extent = (hi - lo).maxCoeff();
+  if (extent > limits.max_extent_m) {
+    return InvalidArgument("the session's vertices span " + Metres(extent) +
+                           ", more than upload_limits.max_extent_m (" +
+                           Metres(limits.max_extent_m) + "): check the poses in graph.g2o");
+  }
+  if (path > limits.max_path_length_m) {
+    return InvalidArgument("the session's path is " + Metres(path) +
+                           " long, more than upload_limits.max_path_length_m (" +
+                           Metres(limits.max_path_length_m) + ")");
+  }
   return Status::Ok();
+}
+
+Status CheckEdgeLengths(const SessionHeader& header, const UploadLimits& limits) {
+  std::unordered_map<int64_t, double> time_of;
+  for (const Vertex& v : header.vertices) time_of[v.id] = v.timestamp;
+  for (const Edge& e : header.edges) {
+    const std::string what = "edge " + std::to_string(e.from) + " -> " + std::to_string(e.to);
+    const double length = e.T_from_to.translation.norm();
+    if (length > limits.max_extent_m) {
+      return Invalid(what, "is " + Metres(length) +
+                               " long, more than upload_limits.max_extent_m (" +
+                               Metres(limits.max_extent_m) + ")");
+    }
+    if (e.kind != EdgeKind::kOdometry) continue;
+    const double seconds = std::abs(time_of.at(e.to) - time_of.at(e.from));
+    const double allowed = limits.max_speed_mps * seconds + kEdgeLengthSlackM;
+    if (length > allowed) {
+      return Invalid(what, "moves " + Metres(length) + " in " + Num(seconds) +
+                               " s, faster than upload_limits.max_speed_mps (" +
+                               Num(limits.max_speed_mps) + " m/s) allows");
+    }
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Status ValidateWalkPlausibility(const SessionHeader& header, const UploadLimits& limits) {
+  if (header.vertices.empty()) return Status::Ok();
+  EXOMAP_RETURN_IF_ERROR(CheckExtentAndPath(header, limits));
+  return CheckEdgeLengths(header, limits);
 }
 
 Status ValidateKeyframe(const Keyframe& keyframe, const CameraCalibration& camera,
@@ -312,9 +379,9 @@ Status ValidateQueryImageHeaders(const std::string& color_png, const std::string
     StatusOr<PngInfo> info = ReadPngInfo(png, what + ": " + name);
     if (!info.ok()) return info.status();
     EXOMAP_RETURN_IF_ERROR(CheckPngSize(*info, camera, limits, what + ": " + name));
-    const bool type_ok = colour ? (info->color_type == 0 || info->color_type == 2 ||
-                                   info->color_type == 6)
-                                : info->color_type == 0;
+    const bool type_ok =
+        colour ? (info->color_type == 0 || info->color_type == 2 || info->color_type == 6)
+               : info->color_type == 0;
     if (info->bit_depth != bit_depth || !type_ok) {
       return Invalid(what + ": " + name,
                      "is " + std::to_string(info->bit_depth) + "-bit " +

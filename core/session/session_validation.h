@@ -19,7 +19,16 @@ struct UploadLimits {
   int64_t max_vertices = 100000;
   int64_t max_edges = 1000000;
   int64_t max_cloud_points = 2000000;  // per keyframe
+  // Plausibility of the walk itself, sized for a building: a wrong edge or pose of a
+  // kilometre is refused here rather than sizing the map (and its memory) after it.
+  double max_extent_m = 1000;        // of the vertices' bounding box, along any axis
+  double max_path_length_m = 20000;  // summed over the vertices in time order
+  double max_speed_mps = 5;          // odometry edge length / time between its vertices
 };
+
+// An odometry edge may be this much longer than max_speed_mps allows (timestamps of
+// neighbouring keyframes can be equal or jitter).
+inline constexpr double kEdgeLengthSlackM = 1.0;
 
 // Longest place label accepted (characters).
 inline constexpr size_t kMaxLabelLength = 64;
@@ -36,6 +45,11 @@ bool IsValidPlaceLabel(const std::string& label);
 // (positive sizes within the limits, positive focal lengths and depth scale, finite values,
 // unit-quaternion T_base_camera, non-negative stereo baseline).
 Status ValidateSessionMetadata(const SessionHeader& header, const UploadLimits& limits = {});
+
+// Checks that the walk is one a person can make in a building: the vertices' extent, the
+// path length and every odometry edge's speed within the limits (loop and inter-session
+// edges only within the extent). Errors name the vertex or edge and the limit's config key.
+Status ValidateWalkPlausibility(const SessionHeader& header, const UploadLimits& limits);
 
 // Checks one vertex: finite timestamp and pose, unit quaternion, valid place label.
 Status ValidateVertex(const Vertex& vertex);

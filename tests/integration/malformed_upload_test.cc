@@ -77,6 +77,13 @@ std::vector<Case> Cases() {
        grpc::StatusCode::INVALID_ARGUMENT, "unknown vertex 99"},
       {"self edge", [](S& s) { s.header.edges.at(0).to = s.header.edges.at(0).from; }, {},
        grpc::StatusCode::INVALID_ARGUMENT, "two different vertices"},
+      // The reproduction that once wedged the daemon (bad_alloc sizing the map after it).
+      {"odometry edge 1000 m off",
+       [](S& s) { s.header.edges.at(0).T_from_to.translation += Eigen::Vector3d(1000, 1000, 0); },
+       {}, grpc::StatusCode::INVALID_ARGUMENT, "upload_limits.max_extent_m"},
+      {"odometry edge 300 m off",
+       [](S& s) { s.header.edges.at(0).T_from_to.translation.x() += 300; }, {},
+       grpc::StatusCode::INVALID_ARGUMENT, "faster than upload_limits.max_speed_mps"},
       {"asymmetric information", [](S& s) { s.header.edges.at(0).information(0, 1) = 5; }, {},
        grpc::StatusCode::INVALID_ARGUMENT, "not symmetric"},
       {"information not positive definite",

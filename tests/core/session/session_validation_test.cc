@@ -167,6 +167,39 @@ TEST(SessionValidationTest, EdgeEndsMustBeKnownAndDistinct) {
   ExpectRejected([](Session& s) { s.header.edges[2].to = 10; }, "edge 10 -> 10: an edge must join");
 }
 
+// The reproduction of a wedged daemon: 1000 m added to one odometry edge of a walk. It
+// must be refused at upload, naming the edge and the limit, before any merge sizes the map
+// after it; a walk at a brisk 1.4 m/s or with an equal-timestamp neighbour stays valid.
+TEST(SessionValidationTest, ImplausibleWalkRefusedNamingTheEdgeAndTheLimit) {
+  ExpectRejected(
+      [](Session& s) { s.header.edges[0].T_from_to.translation += Eigen::Vector3d(1000, 1000, 0); },
+      "edge 10 -> 11: is 1414.9 m long, more than upload_limits.max_extent_m");
+  ExpectRejected([](Session& s) { s.header.edges[1].T_from_to.translation.x() = 300; },
+                 "edge 11 -> 12: moves 300.0 m in 1 s, faster than upload_limits.max_speed_mps");
+  ExpectRejected([](Session& s) { s.header.vertices[2].T_m_b.translation.y() = 1500; },
+                 "vertices span 1500.0 m, more than upload_limits.max_extent_m");
+  Session long_walk = ValidSession();  // 800 m in 2000 s: plausible, but over a 500 m bound
+  for (Vertex& v : long_walk.header.vertices) {
+    v.T_m_b.translation.x() *= 400;
+    v.timestamp *= 1000;
+  }
+  for (Edge& e : long_walk.header.edges) e.T_from_to.translation.x() *= 400;
+  EXPECT_TRUE(ValidateSession(long_walk).ok()) << ValidateSession(long_walk).ToString();
+  UploadLimits short_walks;
+  short_walks.max_path_length_m = 500;
+  const Status too_long = ValidateSession(long_walk, short_walks);
+  EXPECT_EQ(too_long.code(), StatusCode::kInvalidArgument);
+  EXPECT_THAT(too_long.message(), HasSubstr("path is 800.0 m long, more than "
+                                            "upload_limits.max_path_length_m (500.0 m)"));
+
+  Session brisk = ValidSession();
+  brisk.header.edges[0].T_from_to.translation.x() = 1.4 * 1 + 0.5;  // within speed + slack
+  EXPECT_TRUE(ValidateSession(brisk).ok()) << ValidateSession(brisk).ToString();
+  Session same_time = ValidSession();
+  same_time.header.vertices[1].timestamp = same_time.header.vertices[0].timestamp;
+  EXPECT_TRUE(ValidateSession(same_time).ok()) << "1 m between equal timestamps is jitter";
+}
+
 TEST(SessionValidationTest, EdgePoseFiniteAndUnit) {
   ExpectRejected([](Session& s) { s.header.edges[0].T_from_to.translation.z() = kNaN; },
                  "edge 10 -> 11: translation is not finite");
