@@ -119,6 +119,11 @@ std::map<std::string, std::string> LayerBlobs(const MapLayers& layers) {
   return blobs;
 }
 
+StatusOr<std::shared_ptr<const octomap::OcTree>> LoadSettledOctree(MapStore& maps,
+                                                                   int64_t version) {
+  return LoadTreeBlob(maps, version, kSettledOctreeBlob);
+}
+
 StatusOr<MapLayers> LoadLayers(MapStore& maps, SessionStore& store, const MapState& state,
                                const MapLayerOptions& options) {
   MapLayers layers;

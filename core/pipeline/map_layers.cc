@@ -60,6 +60,26 @@ SessionMapsOptions SessionMapsFor(const MapLayerOptions& options) {
 MapLayerBuilder::MapLayerBuilder(MapLayerOptions options)
     : options_(std::move(options)), session_maps_(SessionMapsFor(options_)) {}
 
+void MapLayerBuilder::Reset(MapLayers layers) {
+  head_ = std::move(layers);
+  if (SettledOutOfMemory()) head_.settled.reset();
+}
+
+void MapLayerBuilder::Accept(MapLayers layers) {
+  head_ = std::move(layers);
+  if (SettledOutOfMemory()) head_.settled.reset();
+}
+
+Status MapLayerBuilder::RestoreSettled() {
+  if (!SettledOutOfMemory() || head_.settled || head_.settled_sessions.ids.empty()) {
+    return Status::Ok();
+  }
+  StatusOr<std::shared_ptr<const octomap::OcTree>> settled = settled_loader_(head_.version);
+  if (!settled.ok()) return settled.status();
+  head_.settled = std::move(settled).value();  // null: folded again from the sessions
+  return Status::Ok();
+}
+
 StatusOr<std::shared_ptr<const octomap::OcTree>> MapLayerBuilder::OctreeOf(
     SessionStore& store, const MapState& state, const std::string& session_id) {
   auto placed = placed_.find(session_id);
@@ -130,11 +150,16 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
                                              LayerUpdateReport* report) {
   LayerUpdateReport local;
   LayerUpdateReport& r = report ? *report : local;
-  // Between merges only the cache, within its bound, keeps session octrees.
-  struct DropPlaced {
-    SessionMaps::Placed& placed;
-    ~DropPlaced() { placed.clear(); }
-  } drop_placed{placed_};
+  // Between merges only the cache, within its bound, keeps session octrees, and the
+  // settled layer is kept only when settled_in_memory says so.
+  struct DropBetweenMerges {
+    MapLayerBuilder& builder;
+    ~DropBetweenMerges() {
+      builder.placed_.clear();
+      if (builder.SettledOutOfMemory()) builder.head_.settled.reset();
+    }
+  } drop_between_merges{*this};
+  EXOMAP_RETURN_IF_ERROR(RestoreSettled());
   MapLayers layers = head_;
   layers.version = next.version;
   layers.removed.reset();

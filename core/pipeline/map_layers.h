@@ -19,6 +19,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -52,7 +53,17 @@ struct MapLayerOptions {
   bool full_replay = false;
   // Session octrees placed at once (0: one per core). The layers do not depend on it.
   int workers = 0;
+  // Keep the settled layer in memory between merges. When false (and the builder has a
+  // settled loader) it is read back from the committed head version at the start of each
+  // merge and dropped again after: the same octree, log-odds and all, for about 0.3 s a
+  // merge instead of holding a second map-sized octree while idle.
+  bool settled_in_memory = false;
 };
+
+// Reads the settled layer of a committed version back (LoadSettledOctree on a MapStore);
+// a null tree when the version has none.
+using SettledLoader =
+    std::function<StatusOr<std::shared_ptr<const octomap::OcTree>>(int64_t version)>;
 
 // Which sessions a settled layer folds, and a digest of their poses when it was folded.
 struct SettledSessions {
@@ -97,8 +108,12 @@ class MapLayerBuilder {
  public:
   explicit MapLayerBuilder(MapLayerOptions options = {});
 
+  // Where the settled layer is read back from between merges (see
+  // MapLayerOptions::settled_in_memory); without one it stays in memory.
+  void set_settled_loader(SettledLoader loader) { settled_loader_ = std::move(loader); }
+
   // Makes `layers` the head's (after loading them from the store).
-  void Reset(MapLayers layers) { head_ = std::move(layers); }
+  void Reset(MapLayers layers);
 
   // The layers of `next`, the state a merge of `session_id` onto the current head produced.
   // Stores the submaps it builds; otherwise leaves the store and the head as they are
@@ -107,7 +122,7 @@ class MapLayerBuilder {
                               const std::string& session_id, LayerUpdateReport* report);
 
   // Makes `layers` (from Compute) the head's.
-  void Accept(MapLayers layers) { head_ = std::move(layers); }
+  void Accept(MapLayers layers);
 
   const MapLayers& head() const { return head_; }
   const MapLayerOptions& options() const { return options_; }
@@ -138,7 +153,13 @@ class MapLayerBuilder {
                                                             const MapState& state,
                                                             const std::string& session_id);
 
+  // Whether the settled layer lives in the store between merges rather than in head_.
+  bool SettledOutOfMemory() const { return !options_.settled_in_memory && settled_loader_; }
+  // Reads head_'s settled layer back when it was dropped and the head has one.
+  Status RestoreSettled();
+
   MapLayerOptions options_;
+  SettledLoader settled_loader_;
   SessionMaps session_maps_;
   MapLayers head_;
   SessionMaps::Placed placed_;  // the octrees the running Compute placed at once
@@ -151,5 +172,8 @@ std::map<std::string, std::string> LayerBlobs(const MapLayers& layers);
 // places from the sessions' labels.
 StatusOr<MapLayers> LoadLayers(MapStore& maps, SessionStore& store, const MapState& state,
                                const MapLayerOptions& options);
+
+// The settled layer stored with a version; null when it has none.
+StatusOr<std::shared_ptr<const octomap::OcTree>> LoadSettledOctree(MapStore& maps, int64_t version);
 
 }  // namespace exomap::core::pipeline

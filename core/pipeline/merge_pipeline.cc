@@ -12,6 +12,8 @@ StatusOr<std::unique_ptr<MergePipeline>> MergePipeline::Create(
     SessionStore* store, MapStore* maps, const merge::MergeOptions& options,
     const MapLayerOptions& layer_options) {
   std::unique_ptr<MergePipeline> pipeline(new MergePipeline(store, maps, options, layer_options));
+  pipeline->layers_.set_settled_loader(
+      [maps](int64_t version) { return LoadSettledOctree(*maps, version); });
   EXOMAP_RETURN_IF_ERROR(pipeline->ReloadHead());  // merge_pipeline_admin.cc
   return pipeline;
 }

@@ -276,7 +276,7 @@ TEST_F(MergeTest, FeaturesAreComputedOnceAndKept) {
 TEST_F(MergeTest, FeaturesExtractedAtUploadAreTheOnesTheMergeComputes) {
   client::SyntheticSessionOptions so;
   so.keyframes = 2;
-  so.seed = 6;
+  so.seed = 61;
   const Session s = client::MakeSyntheticSession(so);
   ASSERT_TRUE(store().PutSession(s, "digest-upload-features").ok());
   const Keyframe& k = s.keyframes.front();
@@ -286,7 +286,7 @@ TEST_F(MergeTest, FeaturesExtractedAtUploadAreTheOnesTheMergeComputes) {
   EXPECT_EQ(**store().GetBlob(s.header.id, k.vertex_id, BlobKind::kOrbFeatures), at_upload->orb);
   EXPECT_EQ(**store().GetBlob(s.header.id, k.vertex_id, BlobKind::kSiftFeatures), at_upload->sift);
 
-  so.seed = 7;
+  so.seed = 62;
   const Session t = client::MakeSyntheticSession(so);
   ASSERT_TRUE(store().PutSession(t, "digest-upload-features-2").ok());
   const Keyframe& first = t.keyframes.front();

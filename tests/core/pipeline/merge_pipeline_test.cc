@@ -11,6 +11,7 @@
 #include <atomic>
 #include <filesystem>
 
+#include "core/change/change_detection.h"
 #include "tests/core/merge/merge_test_world.h"
 
 namespace exomap::core::pipeline {
@@ -33,14 +34,18 @@ class MergePipelineTest : public ::testing::Test {
     ASSERT_TRUE(a.ok()) << a.status().ToString();
     auto b = mt::SimulateAndStore(world, **renderer, mt::LabWalk(1), 32, "walk b", st);
     ASSERT_TRUE(b.ok()) << b.status().ToString();
+    auto c = mt::SimulateAndStore(world, **renderer, mt::LabWalk(2), 33, "walk c", st);
+    ASSERT_TRUE(c.ok()) << c.status().ToString();
     first_ = new std::string(a->session.header.id);
     second_ = new std::string(b->session.header.id);
+    third_ = new std::string(c->session.header.id);
     template_->store.reset();  // closed: the file holds everything
   }
   static void TearDownTestSuite() {
     delete template_;
     delete first_;
     delete second_;
+    delete third_;
   }
 
   void SetUp() override {
@@ -57,25 +62,45 @@ class MergePipelineTest : public ::testing::Test {
   SessionStore* sessions() { return store_->store.get(); }
   MapStore* maps() { return store_->store.get(); }
 
-  std::unique_ptr<MergePipeline> NewPipeline() {
+  // A pipeline on `store` (the test's own when null); `active` newest sessions may move.
+  std::unique_ptr<MergePipeline> NewPipeline(mt::TempStore* store = nullptr, int active = 0,
+                                             bool settled_in_memory = false) {
+    storage::SqliteStore* st = store ? store->store.get() : store_->store.get();
     merge::MergeOptions options;
     options.workers = 2;
     options.features.workers = 2;
-    auto pipeline = MergePipeline::Create(sessions(), maps(), options, MapLayerOptions{});
+    options.active_sessions = active;
+    MapLayerOptions layers;
+    layers.active_sessions = active;
+    layers.settled_in_memory = settled_in_memory;
+    auto pipeline = MergePipeline::Create(st, st, options, layers);
     EXPECT_TRUE(pipeline.ok()) << pipeline.status().ToString();
     return pipeline.ok() ? std::move(pipeline).value() : nullptr;
   }
 
+  // A second copy of the template store, for a pipeline to compare with.
+  std::unique_ptr<mt::TempStore> CopyOfTemplate(const std::string& suffix) {
+    auto copy = std::make_unique<mt::TempStore>();
+    copy->path = template_->path.string() + suffix;
+    std::filesystem::copy_file(template_->path, copy->path,
+                               std::filesystem::copy_options::overwrite_existing);
+    auto opened = storage::SqliteStore::Open(copy->path);
+    EXPECT_TRUE(opened.ok()) << opened.status().ToString();
+    if (opened.ok()) copy->store = std::move(opened).value();
+    return copy;
+  }
+
   // Merges, commits as the daemon does and accepts; the outcome's session state.
-  SessionState MergeAndCommit(MergePipeline& pipeline, const std::string& id) {
+  SessionState MergeAndCommit(MergePipeline& pipeline, const std::string& id,
+                              mt::TempStore* store = nullptr) {
+    MapStore* maps = store ? store->store.get() : this->maps();
     std::optional<MergeOutcome> outcome = pipeline.Merge(id, nullptr, not_cancelled_);
     EXPECT_TRUE(outcome.has_value());
     if (!outcome) return SessionState::kRejected;
     EXPECT_FALSE(outcome->rejected) << *outcome->rejected;
     if (outcome->rejected) return SessionState::kRejected;
     const merge::MergeResult& r = outcome->result;
-    EXPECT_TRUE(maps()
-                    ->CommitVersion(r.state, id, r.session_state, r.session_reason,
+    EXPECT_TRUE(maps->CommitVersion(r.state, id, r.session_state, r.session_reason,
                                     LayerBlobs(outcome->layers))
                     .ok());
     const SessionState state = r.session_state;
@@ -86,6 +111,7 @@ class MergePipelineTest : public ::testing::Test {
   static mt::TempStore* template_;
   static std::string* first_;
   static std::string* second_;
+  static std::string* third_;
   std::unique_ptr<mt::TempStore> store_;
   const std::atomic<bool> not_cancelled_{false};
 };
@@ -93,6 +119,7 @@ class MergePipelineTest : public ::testing::Test {
 mt::TempStore* MergePipelineTest::template_ = nullptr;
 std::string* MergePipelineTest::first_ = nullptr;
 std::string* MergePipelineTest::second_ = nullptr;
+std::string* MergePipelineTest::third_ = nullptr;
 
 TEST_F(MergePipelineTest, FirstWalkTrainsTheVocabularyAndBecomesVersionOneOnceAccepted) {
   std::unique_ptr<MergePipeline> pipeline = NewPipeline();
@@ -123,8 +150,7 @@ TEST_F(MergePipelineTest, SecondWalkLinksToTheFirst) {
   std::optional<MergeOutcome> outcome = pipeline->Merge(*second_, nullptr, not_cancelled_);
   ASSERT_TRUE(outcome.has_value());
   ASSERT_FALSE(outcome->rejected) << *outcome->rejected;
-  EXPECT_EQ(outcome->result.session_state, SessionState::kMerged)
-      << outcome->result.session_reason;
+  EXPECT_EQ(outcome->result.session_state, SessionState::kMerged) << outcome->result.session_reason;
   EXPECT_GT(outcome->result.diagnostics.edges_added, 0);
   EXPECT_EQ(outcome->result.state.version, 2);
   EXPECT_EQ(outcome->layers.version, 2);
@@ -181,6 +207,35 @@ TEST_F(MergePipelineTest, APipelineReloadedFromTheStoreMergesAsOneThatNeverStopp
   EXPECT_EQ(a->result.diagnostics.edges_added, b->result.diagnostics.edges_added);
   EXPECT_TRUE(a->result.state == b->result.state) << "same poses, edges and sessions";
   EXPECT_EQ(a->layers.lifelong->size(), b->layers.lifelong->size());
+}
+
+}  // namespace
+}  // namespace exomap::core::pipeline
+
+namespace exomap::core::pipeline {
+namespace {
+
+// With one active session every merge settles the session before it, so the third merge
+// folds into a settled layer the pipeline read back from the committed version instead of
+// holding it: the map must be the one a pipeline that kept it in memory builds.
+TEST_F(MergePipelineTest, ASettledLayerReadBackFromTheStoreGivesTheSameMap) {
+  std::unique_ptr<mt::TempStore> other = CopyOfTemplate(".in-memory");
+  std::unique_ptr<MergePipeline> dropping = NewPipeline(nullptr, /*active=*/1);
+  std::unique_ptr<MergePipeline> keeping =
+      NewPipeline(other.get(), /*active=*/1, /*settled_in_memory=*/true);
+  ASSERT_TRUE(dropping && keeping);
+  for (const std::string* id : {first_, second_, third_}) {
+    ASSERT_EQ(MergeAndCommit(*dropping, *id), SessionState::kMerged);
+    ASSERT_EQ(MergeAndCommit(*keeping, *id, other.get()), SessionState::kMerged);
+    EXPECT_EQ(dropping->head_layers().settled, nullptr) << "not held between merges";
+  }
+  ASSERT_NE(keeping->head_layers().settled, nullptr);
+  EXPECT_FALSE(keeping->head_layers().settled_sessions.ids.empty());
+  EXPECT_EQ(dropping->head_layers().settled_sessions.ids,
+            keeping->head_layers().settled_sessions.ids);
+  EXPECT_TRUE(dropping->head() == keeping->head());
+  EXPECT_EQ(change::SerializeOctree(*dropping->head_layers().lifelong),
+            change::SerializeOctree(*keeping->head_layers().lifelong));
 }
 
 }  // namespace
