@@ -19,7 +19,9 @@ max_message_bytes: 67108864
 max_upload_bytes: 2147483648
 
 # Upper bound of the in-memory cache of blobs (images, clouds, features) read from the store.
-# A merge reads each place candidate's features and depth once or twice. Default 64 MiB.
+# A merge reads each place candidate's features and depth once or twice. The cache is
+# emptied whenever the merge queue runs empty (it serves merges; an idle daemon does not
+# keep it). Default 64 MiB.
 blob_cache_bytes: 67108864
 
 # On SIGTERM or SIGINT, in-flight requests get this many seconds to finish; uploads still
@@ -56,9 +58,9 @@ active_sessions: 3
 # the head version), least recently used evicted first; a miss reads the session's stored
 # submap. A merge itself holds the octrees it folds (active_sessions + 2 sessions, some
 # 40 MB each in a building of a few rooms) while it runs, whatever this bound. Besides this
-# cache and blob_cache_bytes, the daemon holds the head version's layers (lifelong and
-# settled octrees, elevation map, roadmap), whose size follows the building, not the number
-# of walks. Default 64 MiB.
+# cache and blob_cache_bytes, the daemon holds the head version's layers (lifelong octree,
+# elevation map, roadmap; the settled octree only during a merge), whose size follows the
+# building, not the number of walks. Default 64 MiB.
 map_cache_bytes: 67108864
 
 # Keyframes whose features are extracted, or whose place candidates are registered, at

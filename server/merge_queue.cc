@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <future>
 
-#include "server/memory_release.h"
-
 namespace exomap::server {
 
 void ProgressBoard::Publish(const MergeProgressEvent& event) {
@@ -71,7 +69,8 @@ void MergeQueue::RunExclusiveTasks(std::deque<std::shared_ptr<ExclusiveTask>> ta
   }
 }
 
-MergeQueue::MergeQueue(Job job) : job_(std::move(job)), worker_([this] { Run(); }) {}
+MergeQueue::MergeQueue(Job job, std::function<void()> on_idle)
+    : job_(std::move(job)), on_idle_(std::move(on_idle)), worker_([this] { Run(); }) {}
 
 MergeQueue::~MergeQueue() { Stop(); }
 
@@ -149,7 +148,7 @@ void MergeQueue::Run() {
       running_.clear();
       idle = queue_.empty() && exclusive_.empty();
     }
-    if (idle) ReleaseFreedMemory();
+    if (idle && on_idle_) on_idle_();
   }
 }
 

@@ -43,8 +43,8 @@ class ProgressBoard {
 
   // Waits until the session has an event newer than `after_seq` or `timeout` passes;
   // returns true with the event when there is one.
-  bool WaitNewer(const std::string& session_id, int64_t after_seq, std::chrono::milliseconds timeout,
-                 MergeProgressEvent* event, int64_t* seq) const;
+  bool WaitNewer(const std::string& session_id, int64_t after_seq,
+                 std::chrono::milliseconds timeout, MergeProgressEvent* event, int64_t* seq) const;
 
  private:
   struct Entry {
@@ -64,7 +64,9 @@ class MergeQueue {
   using Job = std::function<void(const std::string& session_id, ProgressBoard& board,
                                  const std::atomic<bool>& cancelled)>;
 
-  explicit MergeQueue(Job job);
+  // `on_idle`, when set, runs on the worker each time the queue runs empty after a merge
+  // (exomapd drops what only merges need and returns freed memory to the system).
+  explicit MergeQueue(Job job, std::function<void()> on_idle = nullptr);
   ~MergeQueue();
 
   // Queues a session behind those already waiting (a session already queued is not added
@@ -93,6 +95,7 @@ class MergeQueue {
   void RunExclusiveTasks(std::deque<std::shared_ptr<ExclusiveTask>> tasks);
 
   Job job_;
+  std::function<void()> on_idle_;
   ProgressBoard board_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;

@@ -13,6 +13,7 @@
 #include "server/auth/authorizer.h"
 #include "server/feature_pool.h"
 #include "server/map_view.h"
+#include "server/memory_release.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
 #include "server/services.h"
@@ -175,15 +176,22 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   const auto [merge_options, layer_options] = PipelineOptions(config);
   core::StatusOr<std::unique_ptr<MergeJob>> job =
       MergeJob::Create(server->store_.get(), server->store_.get(), merge_options, layer_options);
-  if (!job.ok()) return core::Status(job.status().code(), "cannot load the map: " + job.status().message());
+  if (!job.ok())
+    return core::Status(job.status().code(), "cannot load the map: " + job.status().message());
   server->merge_job_ = std::move(job).value();
   MergeJob* merge_job = server->merge_job_.get();
   merge_job->set_map_view(server->map_view_.get());
   merge_job->PublishHead("loaded", "", {});  // the head's layers, loaded by Create
   server->ctx_.merge_job = merge_job;
+  storage::SqliteStore* store_for_idle = server->store_.get();
   server->merge_queue_ = std::make_unique<MergeQueue>(
       [merge_job](const std::string& id, ProgressBoard& board, const std::atomic<bool>& cancelled) {
         merge_job->Run(id, board, cancelled);
+      },
+      // Idle between merges: the blob cache serves merges, and freed pages go back.
+      [store_for_idle] {
+        store_for_idle->DropBlobCache();
+        ReleaseFreedMemory();
       });
   server->ctx_.merges = server->merge_queue_.get();
   server->feature_pool_ = std::make_unique<FeaturePool>(config.workers, merge_options.features);

@@ -178,6 +178,7 @@ class SqliteStoreImpl : public SqliteStore {
     return UpsertMapBlob(&writer_, name, bytes);
   }
   StoreStats stats() const override;
+  void DropBlobCache() override { cache_.ErasePrefix(""); }
   int schema_version() const override { return schema_version_; }
 
  private:

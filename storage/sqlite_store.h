@@ -43,6 +43,8 @@ class SqliteStore : public core::SessionStore, public core::MapStore {
   virtual StoreStats stats() const = 0;
   // Returns the schema version the database is at.
   virtual int schema_version() const = 0;
+  // Empties the blob cache (readers keep the bytes they hold); later reads fill it again.
+  virtual void DropBlobCache() = 0;
 };
 
 }  // namespace exomap::storage

@@ -239,6 +239,29 @@ TEST(SqliteStoreTest, CacheServesRepeatsAndStaysWithinItsBound) {
   EXPECT_EQ(store->stats().blob_reads, reads + 1) << "the least recently used blob was evicted";
 }
 
+// exomapd empties the cache whenever its merge queue runs empty: the memory goes, the bytes
+// a reader holds stay valid, and the next read comes from the file and is cached again.
+TEST(SqliteStoreTest, DroppingTheCacheFreesItAndLaterReadsRefillIt) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.File("store.db"));
+  ASSERT_NE(store, nullptr);
+  const core::Session s = MakeSession(SessionId(2), 3, 30000, 10, 1);
+  PutOrDie(store.get(), s);
+  const int64_t v = s.keyframes[0].vertex_id;
+  auto held = store->GetBlob(s.header.id, v, BlobKind::kColor);
+  ASSERT_TRUE(held.ok());
+  ASSERT_GT(store->stats().cache_bytes, 0);
+  store->DropBlobCache();
+  EXPECT_EQ(store->stats().cache_bytes, 0);
+  EXPECT_EQ(**held, s.keyframes[0].color_png);
+  const int64_t reads = store->stats().blob_reads;
+  auto again = store->GetBlob(s.header.id, v, BlobKind::kColor);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(**again, s.keyframes[0].color_png);
+  EXPECT_EQ(store->stats().blob_reads, reads + 1) << "read from the file";
+  EXPECT_GT(store->stats().cache_bytes, 0) << "and cached again";
+}
+
 // Flips one byte of a stored blob behind the store's back.
 void FlipByte(const std::filesystem::path& path, const std::string& kind, int offset) {
   sqlite3* db = nullptr;
