@@ -122,7 +122,10 @@ void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
   try {
     RunMerge(session_id, board, cancelled);
   } catch (const std::exception& e) {  // the pipeline catches its own; this is the rest
-    Reject(session_id, std::string("internal error during the merge: ") + e.what(), board);
+    const std::string reason = std::string("internal error during the merge: ") + e.what();
+    core::StatusOr<core::SessionSummary> now = store_->GetSessionSummary(session_id);
+    if (now.ok() && now->state == SessionState::kMerging) return Reject(session_id, reason, board);
+    spdlog::error("session {}: {} (after its outcome was recorded)", session_id, reason);
   }
 }
 
