@@ -3,10 +3,9 @@
 #include <grpcpp/support/client_interceptor.h>
 
 #include <cstdlib>
-#include <fstream>
-#include <optional>
-#include <sstream>
 #include <vector>
+
+#include "core/common/file_bytes.h"
 
 namespace exomap::client {
 namespace {
@@ -40,23 +39,19 @@ class BearerTokenFactory : public grpc::experimental::ClientInterceptorFactoryIn
   const std::string value_;  // outlives every interceptor: the channel owns this factory
 };
 
-// The file's contents, or nullopt when it cannot be read.
-std::optional<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return text.str();
+// The file's contents; empty when it cannot be read (CheckConnection reports that first).
+std::string ContentsOf(const std::string& path) {
+  core::StatusOr<std::string> bytes = core::ReadFileBytes(path);
+  return bytes.ok() ? std::move(bytes).value() : std::string();
 }
 
 std::shared_ptr<grpc::ChannelCredentials> Credentials(const Connection& c) {
   if (!c.tls()) return grpc::InsecureChannelCredentials();
   grpc::SslCredentialsOptions options;
-  options.pem_root_certs = ReadFile(c.tls_ca).value_or("");
+  options.pem_root_certs = ContentsOf(c.tls_ca);
   if (!c.tls_cert.empty()) {
-    options.pem_cert_chain = ReadFile(c.tls_cert).value_or("");
-    options.pem_private_key = ReadFile(c.tls_key).value_or("");
+    options.pem_cert_chain = ContentsOf(c.tls_cert);
+    options.pem_private_key = ContentsOf(c.tls_key);
   }
   return grpc::SslCredentials(options);
 }
@@ -80,7 +75,7 @@ core::Status CheckConnection(const Connection& c) {
   }
   for (const auto& [flag, path] : std::vector<std::pair<std::string, std::string>>{
            {"--tls-ca", c.tls_ca}, {"--tls-cert", c.tls_cert}, {"--tls-key", c.tls_key}}) {
-    if (!path.empty() && !ReadFile(path))
+    if (!path.empty() && !core::ReadFileBytes(path).ok())
       return core::InvalidArgument(flag + ": cannot read " + path);
   }
   if (c.token.find_first_of("\r\n") != std::string::npos) {

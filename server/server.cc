@@ -6,9 +6,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "core/common/file_bytes.h"
 #include "server/auth/audit_log.h"
 #include "server/auth/authorizer.h"
 #include "server/feature_pool.h"
@@ -53,13 +52,11 @@ std::pair<core::merge::MergeOptions, core::pipeline::MapLayerOptions> PipelineOp
 
 // The whole of a PEM file named by config key `key`.
 core::StatusOr<std::string> ReadPem(const std::string& key, const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  if (in) text << in.rdbuf();
-  if (!in || in.bad() || text.str().empty()) {
+  core::StatusOr<std::string> text = core::ReadFileBytes(path);
+  if (!text.ok() || text->empty()) {
     return core::FailedPrecondition("config key '" + key + "': cannot read " + path);
   }
-  return text.str();
+  return text;
 }
 
 // gRPC's TLS credentials for `tls`; client certificates are required and verified against

@@ -1,13 +1,12 @@
 #include "client/cli/localize_command.h"
 
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "client/bundle/bundle.h"
+#include "core/common/file_bytes.h"
 #include "client/exomap_client.h"
 #include "client/localization_client.h"
 
@@ -25,13 +24,6 @@ int Fail(const core::Status& status) {
   return 1;
 }
 
-core::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return core::NotFound(path + ": cannot open");
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
 
 nlohmann::json PoseJson(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.rotation());
@@ -108,11 +100,11 @@ core::StatusOr<std::vector<LocalizeKeyframe>> QueriesOf(const LocalizeArgs& args
   if (!read_camera.ok()) return read_camera.status();
   *camera = *read_camera;
   LocalizeKeyframe query;
-  auto color = ReadFile(args.color);
+  auto color = core::ReadFileBytes(args.color);
   if (!color.ok()) return color.status();
   query.color_png = std::move(*color);
   if (!args.depth.empty()) {
-    auto depth = ReadFile(args.depth);
+    auto depth = core::ReadFileBytes(args.depth);
     if (!depth.ok()) return depth.status();
     query.depth_png = std::move(*depth);
   }

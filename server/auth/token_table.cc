@@ -3,9 +3,9 @@
 #include <openssl/crypto.h>
 #include <openssl/evp.h>
 
-#include <fstream>
 #include <sstream>
 
+#include "core/common/file_bytes.h"
 #include "server/client_text.h"
 
 namespace exomap::server::auth {
@@ -64,12 +64,9 @@ core::StatusOr<TokenTable> TokenTable::Parse(std::string_view text, const std::s
 }
 
 core::StatusOr<TokenTable> TokenTable::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return core::FailedPrecondition("auth.tokens_file: cannot read " + path);
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return core::FailedPrecondition("auth.tokens_file: cannot read " + path);
-  return Parse(text.str(), path);
+  core::StatusOr<std::string> text = core::ReadFileBytes(path);
+  if (!text.ok()) return core::FailedPrecondition("auth.tokens_file: cannot read " + path);
+  return Parse(*text, path);
 }
 
 core::Status TokenTable::AddLine(std::string_view line, const std::string& where) {
