@@ -55,6 +55,7 @@ core::Status MergeQueue::RunExclusive(std::function<core::Status()> task) {
     exclusive_.push_back(entry);
   }
   wake_.notify_one();
+  state_changed_.notify_all();
   return result.get();
 }
 
@@ -103,6 +104,19 @@ size_t MergeQueue::pending() const {
   return queue_.size() + (running_.empty() ? 0 : 1);
 }
 
+void MergeQueue::WaitUntilIdle() const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  state_changed_.wait(lock, [&] {
+    return worker_done_ ||
+           (queue_.empty() && running_.empty() && exclusive_.empty() && !tasks_running_);
+  });
+}
+
+void MergeQueue::WaitUntilTasksQueued(size_t count) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  state_changed_.wait(lock, [&] { return worker_done_ || exclusive_.size() >= count; });
+}
+
 void MergeQueue::Run() {
   while (true) {
     std::string session_id;
@@ -116,10 +130,13 @@ void MergeQueue::Run() {
               core::Status(core::StatusCode::kUnavailable, "exomapd is shutting down"));
         }
         exclusive_.clear();
+        worker_done_ = true;
+        state_changed_.notify_all();
         return;
       }
       if (!exclusive_.empty()) {
         tasks.swap(exclusive_);
+        tasks_running_ = true;
       } else {
         session_id = queue_.front();
         queue_.pop_front();
@@ -128,6 +145,11 @@ void MergeQueue::Run() {
     }
     if (!tasks.empty()) {
       RunExclusiveTasks(std::move(tasks));
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        tasks_running_ = false;
+      }
+      state_changed_.notify_all();
       continue;
     }
     try {
@@ -148,6 +170,7 @@ void MergeQueue::Run() {
       running_.clear();
       idle = queue_.empty() && exclusive_.empty();
     }
+    state_changed_.notify_all();
     if (idle && on_idle_) on_idle_();
   }
 }

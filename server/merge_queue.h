@@ -86,6 +86,15 @@ class MergeQueue {
   // Number of sessions waiting or running.
   size_t pending() const;
 
+  // Blocks until no merge is queued or running and no administrative task is waiting or
+  // running, or until the worker has stopped. Tests wait on it instead of sleeping.
+  void WaitUntilIdle() const;
+
+  // Blocks until at least `count` administrative tasks wait for the worker (their
+  // RunExclusive callers are blocked), or until the worker has stopped. Lets a test order a
+  // task against a merge it holds running.
+  void WaitUntilTasksQueued(size_t count) const;
+
   ProgressBoard& board() { return board_; }
 
  private:
@@ -99,9 +108,12 @@ class MergeQueue {
   ProgressBoard board_;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
+  mutable std::condition_variable state_changed_;  // for WaitUntilIdle, WaitUntilTasksQueued
   std::deque<std::string> queue_;
   std::deque<std::shared_ptr<ExclusiveTask>> exclusive_;  // run before the next merge
   std::string running_;
+  bool tasks_running_ = false;
+  bool worker_done_ = false;
   std::atomic<bool> stopping_{false};
   std::thread worker_;
 };

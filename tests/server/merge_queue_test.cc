@@ -7,26 +7,31 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <future>
-#include <thread>
+#include <mutex>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace exomap::server {
 namespace {
 
-using namespace std::chrono_literals;
-
 TEST(MergeQueueTest, ExclusiveTaskWaitsForTheRunningMergeAndGoesBeforeQueuedOnes) {
+  // Merge "a" is held running until the task is queued behind it, so the order cannot
+  // depend on how fast either thread happens to be.
+  std::promise<void> a_started;
+  std::promise<void> release_a;
+  std::shared_future<void> a_released = release_a.get_future().share();
   std::atomic<bool> merging{false};
   std::atomic<bool> overlap{false};
   std::mutex order_mutex;
   std::vector<std::string> order;
-  std::promise<void> first_started;
   MergeQueue queue([&](const std::string& id, ProgressBoard&, const std::atomic<bool>&) {
     merging = true;
-    if (id == "a") first_started.set_value();
-    std::this_thread::sleep_for(100ms);
+    if (id == "a") {
+      a_started.set_value();
+      a_released.wait();
+    }
     {
       std::lock_guard<std::mutex> lock(order_mutex);
       order.push_back(id);
@@ -35,17 +40,21 @@ TEST(MergeQueueTest, ExclusiveTaskWaitsForTheRunningMergeAndGoesBeforeQueuedOnes
   });
   queue.Enqueue("a");
   queue.Enqueue("b");
-  first_started.get_future().wait();
-  core::Status status = queue.RunExclusive([&] {
-    if (merging) overlap = true;
-    std::lock_guard<std::mutex> lock(order_mutex);
-    order.push_back("task");
-    return core::NotFound("the task's own status");
+  a_started.get_future().wait();
+  std::future<core::Status> task = std::async(std::launch::async, [&] {
+    return queue.RunExclusive([&] {
+      if (merging) overlap = true;
+      std::lock_guard<std::mutex> lock(order_mutex);
+      order.push_back("task");
+      return core::NotFound("the task's own status");
+    });
   });
+  queue.WaitUntilTasksQueued(1);  // while "a" still runs and "b" waits
+  release_a.set_value();
+  const core::Status status = task.get();
   EXPECT_EQ(status.code(), core::StatusCode::kNotFound) << "the task's status is returned";
   EXPECT_FALSE(overlap);
-  while (queue.pending() > 0) std::this_thread::sleep_for(5ms);
-  std::this_thread::sleep_for(150ms);
+  queue.WaitUntilIdle();
   std::lock_guard<std::mutex> lock(order_mutex);
   EXPECT_EQ(order, (std::vector<std::string>{"a", "task", "b"}));
 }
@@ -57,7 +66,7 @@ TEST(MergeQueueTest, ThrowingTaskIsInternalAndTheWorkerKeepsGoing) {
   EXPECT_EQ(thrown.code(), core::StatusCode::kInternal);
   EXPECT_NE(thrown.message().find("bug"), std::string::npos);
   queue.Enqueue("x");
-  for (int i = 0; i < 200 && merged == 0; ++i) std::this_thread::sleep_for(5ms);
+  queue.WaitUntilIdle();
   EXPECT_EQ(merged, 1);
 }
 
@@ -71,6 +80,15 @@ TEST(MergeQueueTest, StoppedQueueRefusesTasks) {
   });
   EXPECT_EQ(status.code(), core::StatusCode::kUnavailable);
   EXPECT_FALSE(ran);
+}
+
+TEST(MergeQueueTest, WaitingForIdleEndsWhenTheWorkerHasStopped) {
+  MergeQueue queue([](const std::string&, ProgressBoard&, const std::atomic<bool>&) {});
+  queue.Stop();
+  queue.Enqueue("never-merged");  // stays in the store for the next start
+  queue.WaitUntilIdle();
+  queue.WaitUntilTasksQueued(1);
+  EXPECT_EQ(queue.pending(), 1u);
 }
 
 }  // namespace
