@@ -7,7 +7,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
 #include <future>
+#include <mutex>
 #include <thread>
 
 #include "client/navigation_client.h"
@@ -39,6 +42,10 @@ class NavigationServiceTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_NE(floor_, nullptr);
     ctx_.map_view = &view_;
+    // Plans here take milliseconds; the daemon's 2 s budget would only come into play on a
+    // starved machine, and then cut the search or skip the shortcut and change the path.
+    // The budget itself is tested with a spent one (SpentPlanningBudget...).
+    ctx_.config.plan_timeout_seconds = 600;
     StartServer();
   }
   void TearDown() override { StopServer(); }
@@ -80,6 +87,32 @@ class NavigationServiceTest : public ::testing::Test {
 };
 
 std::shared_ptr<const MapSnapshot>* NavigationServiceTest::floor_ = nullptr;
+
+// How long a test waits for the other thread before it fails instead of hanging; a guard
+// against a lost event, never a bound on how fast anything is.
+constexpr std::chrono::seconds kHangGuard(120);
+
+// A thread that is stopped and joined on every way out of the test, a failed ASSERT's early
+// return included (a std::thread still joinable when destroyed calls std::terminate).
+// `stop` ends whatever the thread waits for; it is called before each join.
+class ScopedThread {
+ public:
+  ScopedThread(std::function<void()> body, std::function<void()> stop)
+      : stop_(std::move(stop)), thread_(std::move(body)) {}
+  ~ScopedThread() { Join(); }
+  ScopedThread(const ScopedThread&) = delete;
+  ScopedThread& operator=(const ScopedThread&) = delete;
+
+  void Join() {
+    if (!thread_.joinable()) return;
+    stop_();
+    thread_.join();
+  }
+
+ private:
+  std::function<void()> stop_;
+  std::thread thread_;
+};
 
 // The y where the path crosses x = 5 (the wall with the door), or NaN.
 double CrossingY(const PlanResult& plan) {
@@ -192,21 +225,32 @@ TEST_F(NavigationServiceTest, SpentPlanningBudgetIsReportedAsDeadlineExceeded) {
 
 TEST_F(NavigationServiceTest, WatchStartsWithTheCurrentVersionThenStreamsEvents) {
   PublishFloor(3);
+  // Once the watcher holds the stream's first ("current") event the server watches from its
+  // sequence on, so the version published after that is the stream's next event.
+  std::promise<void> first_event;
   std::promise<std::vector<client::MapEvent>> got;
-  std::thread watcher([&] {
-    std::vector<client::MapEvent> events;
-    core::Status s = client_->WatchMap(0, [&](const client::MapEvent& e) {
-      events.push_back(e);
-      return events.size() < 2;
-    });
-    EXPECT_TRUE(s.ok()) << s.ToString();
-    got.set_value(events);
-  });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  client::WatchCanceller canceller;
+  ScopedThread watcher(
+      [&] {
+        std::vector<client::MapEvent> events;
+        core::Status s = client_->WatchMap(
+            0,
+            [&](const client::MapEvent& e) {
+              events.push_back(e);
+              if (events.size() == 1) first_event.set_value();
+              return events.size() < 2;
+            },
+            &canceller);
+        EXPECT_TRUE(s.ok()) << s.ToString();
+        if (events.empty()) first_event.set_value();  // the assertions below say what is missing
+        got.set_value(events);
+      },
+      [&] { canceller.Cancel(); });
+  ASSERT_EQ(first_event.get_future().wait_for(kHangGuard), std::future_status::ready);
   PublishFloor(4, {{{1, 2}, {3, 4}}});
   auto future = got.get_future();
-  ASSERT_EQ(future.wait_for(std::chrono::seconds(10)), std::future_status::ready);
-  watcher.join();
+  ASSERT_EQ(future.wait_for(kHangGuard), std::future_status::ready);
+  watcher.Join();
   const auto events = future.get();
   ASSERT_EQ(events.size(), 2u);
   EXPECT_EQ(events[0].kind, "current");
@@ -235,22 +279,25 @@ TEST_F(NavigationServiceTest, WatchFromASequenceReplaysTheKeptEventsAfterIt) {
 TEST_F(NavigationServiceTest, ReplannerPlansAgainWhenTheMapChanges) {
   PublishFloor(3);
   std::mutex mutex;
+  std::condition_variable planned;
   std::vector<int64_t> plan_versions;
   client::Replanner replanner(*client_, {1.0, 1.0}, client::PlanGoal::Label("meeting_room"),
                               [&](const core::StatusOr<PlanResult>& plan, const client::MapEvent&) {
                                 std::lock_guard<std::mutex> lock(mutex);
                                 plan_versions.push_back(plan.ok() && plan->ok() ? plan->version : -1);
+                                planned.notify_all();
                               });
-  std::thread runner([&] { EXPECT_TRUE(replanner.Run().ok()); });
-  auto plans = [&] {
-    std::lock_guard<std::mutex> lock(mutex);
-    return plan_versions.size();
+  auto wait_for_plans = [&](size_t count) {
+    std::unique_lock<std::mutex> lock(mutex);
+    return planned.wait_for(lock, kHangGuard, [&] { return plan_versions.size() >= count; });
   };
-  for (int i = 0; i < 100 && plans() < 1; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ScopedThread runner([&] { EXPECT_TRUE(replanner.Run().ok()); }, [&] { replanner.Stop(); });
+  // The first plan answers the stream's "current" event: the watch is open from there on.
+  ASSERT_TRUE(wait_for_plans(1)) << "no first plan";
   PublishFloor(4);
-  for (int i = 0; i < 100 && plans() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  replanner.Stop();
-  runner.join();
+  ASSERT_TRUE(wait_for_plans(2)) << "no plan after the map changed";
+  runner.Join();
+  std::lock_guard<std::mutex> lock(mutex);
   EXPECT_EQ(plan_versions, (std::vector<int64_t>{3, 4}));
 }
 

@@ -58,12 +58,14 @@ inline std::vector<LabelledPlace> MakePlaces() {
           Place("storage", {{9.2, 3}, {9.4, 3.2}})};
 }
 
-// The floor with its roadmap (OMPL PRM, 1,500 milestones: a few seconds) as `version`.
+// The floor with its roadmap (OMPL PRM, 1,500 milestones: a few seconds) as `version`. The
+// milestone count ends the build, never the clock (roadmap_seconds is far beyond it), so a
+// loaded machine gets the same roadmap as a quiet one.
 inline core::StatusOr<std::shared_ptr<MapSnapshot>> MakeFloorSnapshot(int64_t version) {
   auto elevation = std::make_shared<terrain::ElevationMap>(MakeFloor());
   planning::PlannerOptions options;
   options.max_milestones = 1500;
-  options.roadmap_seconds = 10;
+  options.roadmap_seconds = 600;
   auto roadmap = planning::Roadmap::Build(
       planning::BuildNavigationGrid(*elevation, nullptr, options), elevation.get(), options);
   if (!roadmap.ok()) return roadmap.status();
