@@ -1,7 +1,8 @@
 // Path planning on the Willow Garage floor (1165 x 945 cells at 5 cm, 58 x 47 m; free pixels
 // walkable, occupied and unknown not), body footprint 0.5 x 0.5 m. In one run:
 //   BM_GridAStar     8-connected A* on the footprint-inflated grid (baseline and oracle)
-//   BM_RoadmapPlan   Roadmap::Plan on the kept roadmap, the same 1,000 queries
+//   BM_RoadmapPlan   Roadmap::Plan on the kept roadmap, the same 1,000 queries (with the
+//                    latency of the unreachable ones apart: unreachable_*_ms)
 //   BM_OmplPrmSolve  OMPL 1.5's PRM::solve on a kept roadmap (the first kOmplQueries)
 //   BM_Repair / BM_Rebuild  a 2 x 2 m block dropped into a corridor
 // Queries: start and goal uniform over the cells the body fits on; every fourth goal is
@@ -163,6 +164,7 @@ BENCHMARK(BM_GridAStar)->Iterations(1)->Unit(benchmark::kMillisecond);
 void BM_RoadmapPlan(benchmark::State& state) {
   World& w = TheWorld();
   std::vector<double> ms, cpu_ms, ratio;
+  std::vector<double> unreachable_ms, unreachable_cpu_ms;  // goals A* cannot reach either
   int ok = 0, disconnected = 0, missed = 0, extra = 0;
   const double rss0 = RssMb();
   const int64_t milestones0 = w.roadmap->stats().milestones;
@@ -174,6 +176,10 @@ void BM_RoadmapPlan(benchmark::State& state) {
                                                Clock::now() + std::chrono::seconds(1));
       cpu_ms.push_back(CpuMs() - c0);
       ms.push_back(Ms(t0));
+      if (!w.optimum[i].found) {
+        unreachable_ms.push_back(ms.back());
+        unreachable_cpu_ms.push_back(cpu_ms.back());
+      }
       if (std::getenv("PLANNING_BENCH_DEBUG") && cpu_ms.back() > 2.5) {
         fprintf(stderr, "slow %zu %.2f ms cpu: %s, %zu waypoints, %ld expanded, %.1f m\n", i, cpu_ms.back(),
                 PlanStatusName(path.status), path.waypoints.size(), static_cast<long>(path.expanded), path.length);
@@ -197,6 +203,11 @@ void BM_RoadmapPlan(benchmark::State& state) {
   state.counters["disconnected"] = disconnected;
   state.counters["missed_vs_astar"] = missed;    // A* found a path, the roadmap did not
   state.counters["extra_vs_astar"] = extra;      // the roadmap found one A* did not
+  // How fast an unreachable goal is answered (from the components, without a search): the
+  // figure tests/core/planning/roadmap_test's UnreachableGoalIsAnsweredAtOnce used to assert.
+  state.counters["unreachable_p50_ms"] = Percentile(unreachable_ms, 0.5);
+  state.counters["unreachable_max_ms"] = Percentile(unreachable_ms, 1.0);
+  state.counters["unreachable_max_cpu_ms"] = Percentile(unreachable_cpu_ms, 1.0);
   state.counters["len_ratio_mean"] = ratio.empty() ? 0 : std::accumulate(ratio.begin(), ratio.end(), 0.0) / ratio.size();
   state.counters["len_ratio_p99"] = Percentile(ratio, 0.99);
   state.counters["len_over_5pct"] = std::count_if(ratio.begin(), ratio.end(), [](double r) { return r > 1.05; });

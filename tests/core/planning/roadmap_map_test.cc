@@ -33,11 +33,18 @@ struct FloorWithPlate {
   }
 };
 
+// The milestone count ends the build, never the clock, so a loaded machine builds the same
+// roadmap as a quiet one.
 PlannerOptions SmallOptions() {
   PlannerOptions options;
   options.max_milestones = 800;
+  options.roadmap_seconds = 600;
   return options;
 }
+
+// A deadline no query here comes near (a passed one would cut the search and skip the
+// shortcut on a starved machine); how fast queries are is planning_bench's to measure.
+Clock::time_point FarDeadline() { return Clock::now() + std::chrono::minutes(10); }
 
 TEST(RoadmapMapTest, TableBlocksTheBodyAndBeamAboveTheHeadDoesNot) {
   const Eigen::Vector2d start(1.0, 1.5), goal(5.0, 1.5);
@@ -47,9 +54,9 @@ TEST(RoadmapMapTest, TableBlocksTheBodyAndBeamAboveTheHeadDoesNot) {
   auto under_beam = Roadmap::Build(BuildNavigationGrid(beam.elevation, &beam.tree, SmallOptions()),
                                    &beam.elevation, SmallOptions());
   ASSERT_TRUE(under_table.ok() && under_beam.ok());
-  EXPECT_EQ((*under_table)->Plan(start, goal, Clock::now() + std::chrono::seconds(1)).status,
+  EXPECT_EQ((*under_table)->Plan(start, goal, FarDeadline()).status,
             PlanStatus::kDisconnected);
-  const PlannedPath path = (*under_beam)->Plan(start, goal, Clock::now() + std::chrono::seconds(1));
+  const PlannedPath path = (*under_beam)->Plan(start, goal, FarDeadline());
   ASSERT_EQ(path.status, PlanStatus::kOk);
   EXPECT_NEAR(path.length, 4.0, 0.01);  // straight under the beam
   EXPECT_NEAR(path.waypoints.front().z, 0.3, 1e-6);  // z from the elevation map
@@ -69,7 +76,7 @@ TEST(RoadmapMapTest, WaypointsOnUnobservedWalkedFloorTakeTheGroundAround) {
   auto roadmap = Roadmap::Build(std::move(nav), &floor.elevation, SmallOptions());
   ASSERT_TRUE(roadmap.ok());
   const PlannedPath path =
-      (*roadmap)->Plan({1.0, 1.5}, {5.0, 1.5}, Clock::now() + std::chrono::seconds(1));
+      (*roadmap)->Plan({1.0, 1.5}, {5.0, 1.5}, FarDeadline());
   ASSERT_EQ(path.status, PlanStatus::kOk) << path.message;
   EXPECT_NEAR(path.waypoints.front().z, 0.3, 1e-6) << "not 0: the floor around is at 0.3 m";
 }
@@ -79,12 +86,13 @@ TEST(RoadmapMapTest, NarrowDoorIsFoundEvenWithFewSamples) {
   const NavigationGrid room = testing::MakeWalledRoom({{3.0, 0.6}});
   PlannerOptions options;
   options.max_milestones = 200;
+  options.roadmap_seconds = 600;  // the count ends the build, never the clock
   auto roadmap = Roadmap::Build(room, nullptr, options);
   ASSERT_TRUE(roadmap.ok());
   const Eigen::Vector2d start(2.0, 1.0), goal(8.0, 5.0);
   const GridAStarResult optimum = GridAStar(room, options).Plan(start, goal);
   ASSERT_TRUE(optimum.found);
-  const PlannedPath path = (*roadmap)->Plan(start, goal, Clock::now() + std::chrono::seconds(1));
+  const PlannedPath path = (*roadmap)->Plan(start, goal, FarDeadline());
   ASSERT_EQ(path.status, PlanStatus::kOk) << path.message;
   EXPECT_LT(path.length, 1.05 * optimum.length);
   EXPECT_EQ((*roadmap)->stats().components, 1);

@@ -16,10 +16,12 @@ using testing::Door;
 using testing::MakeFloor;
 using testing::MakeWalledRoom;
 
+// The milestone count ends the build, never the clock (roadmap_seconds is far beyond it), so
+// a loaded machine builds the same roadmap as a quiet one.
 PlannerOptions SmallOptions() {
   PlannerOptions options;
   options.max_milestones = 1500;
-  options.roadmap_seconds = 5;
+  options.roadmap_seconds = 600;
   return options;
 }
 
@@ -29,7 +31,11 @@ std::unique_ptr<Roadmap> BuildOrDie(NavigationGrid nav, const PlannerOptions& op
   return roadmap.ok() ? std::move(roadmap).value() : nullptr;
 }
 
-Clock::time_point InOneSecond() { return Clock::now() + std::chrono::seconds(1); }
+// A deadline no query here comes near: a passed deadline cuts the search and skips the
+// shortcut, which on a starved machine would change the path these tests check. Deadlines
+// are tested on their own (PassedDeadlineIsReported); how fast queries are is measured by
+// tests/bench/planning_bench, not asserted here.
+Clock::time_point FarDeadline() { return Clock::now() + std::chrono::minutes(10); }
 
 // True when every motion between consecutive waypoints is valid on the roadmap's grid.
 bool PathIsWalkable(const Roadmap& roadmap, const PlannedPath& path) {
@@ -56,7 +62,7 @@ TEST(RoadmapTest, PathGoesThroughTheDoorAndIsNearTheGridOptimum) {
   auto roadmap = BuildOrDie(MakeWalledRoom({{4.0, 0.8}}));
   ASSERT_NE(roadmap, nullptr);
   const Eigen::Vector2d start(1.0, 1.0), goal(9.0, 1.0);
-  const PlannedPath path = roadmap->Plan(start, goal, InOneSecond());
+  const PlannedPath path = roadmap->Plan(start, goal, FarDeadline());
   ASSERT_EQ(path.status, PlanStatus::kOk) << path.message;
   EXPECT_TRUE(PathIsWalkable(*roadmap, path));
   const double y = CrossingY(path);
@@ -71,7 +77,7 @@ TEST(RoadmapTest, PathGoesThroughTheDoorAndIsNearTheGridOptimum) {
 
 TEST(RoadmapTest, WaypointsFaceTheDirectionOfTravel) {
   auto roadmap = BuildOrDie(MakeWalledRoom({{4.0, 0.8}}));
-  const PlannedPath path = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, InOneSecond());
+  const PlannedPath path = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, FarDeadline());
   ASSERT_EQ(path.status, PlanStatus::kOk);
   ASSERT_GE(path.waypoints.size(), 3u);
   const Waypoint& a = path.waypoints[0];
@@ -79,24 +85,25 @@ TEST(RoadmapTest, WaypointsFaceTheDirectionOfTravel) {
   EXPECT_NEAR(a.yaw, std::atan2(b.y - a.y, b.x - a.x), 1e-9);
 }
 
+// "At once": from the components of the milestones in reach, without searching the graph
+// (no node expanded). The latency of such answers is planning_bench's unreachable_* figures.
 TEST(RoadmapTest, UnreachableGoalIsAnsweredAtOnce) {
   auto roadmap = BuildOrDie(MakeWalledRoom({}));  // no door
-  const auto t0 = Clock::now();
-  const PlannedPath path = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, Clock::now() + std::chrono::seconds(10));
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_NE(roadmap, nullptr);
+  const PlannedPath path = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, FarDeadline());
   EXPECT_EQ(path.status, PlanStatus::kDisconnected);
-  EXPECT_LT(seconds, 0.05);
+  EXPECT_EQ(path.expanded, 0) << "answered by a graph search, not from the components";
   EXPECT_FALSE(path.message.empty());
   EXPECT_GE(roadmap->stats().components, 2);
 }
 
 TEST(RoadmapTest, StartOrGoalWhereTheBodyDoesNotFit) {
   auto roadmap = BuildOrDie(MakeWalledRoom({{4.0, 0.8}}));
-  EXPECT_EQ(roadmap->Plan({5.0, 1.0}, {9.0, 1.0}, InOneSecond()).status,
+  EXPECT_EQ(roadmap->Plan({5.0, 1.0}, {9.0, 1.0}, FarDeadline()).status,
             PlanStatus::kStartNotTraversable);  // inside the wall
-  EXPECT_EQ(roadmap->Plan({1.0, 1.0}, {5.15, 1.0}, InOneSecond()).status,
+  EXPECT_EQ(roadmap->Plan({1.0, 1.0}, {5.15, 1.0}, FarDeadline()).status,
             PlanStatus::kGoalNotTraversable);  // beside the wall, closer than half the body
-  EXPECT_EQ(roadmap->Plan({1.0, 1.0}, {20.0, 1.0}, InOneSecond()).status,
+  EXPECT_EQ(roadmap->Plan({1.0, 1.0}, {20.0, 1.0}, FarDeadline()).status,
             PlanStatus::kGoalNotTraversable);  // off the map
   const auto nearest = roadmap->NearestValid({5.15, 1.0}, 1.0);
   ASSERT_TRUE(nearest.has_value());
@@ -117,7 +124,7 @@ TEST(RoadmapTest, QueriesDoNotGrowTheRoadmap) {
   const RoadmapStats before = roadmap->stats();
   const std::string bytes = roadmap->Serialize();
   for (int i = 0; i < 50; ++i) {
-    roadmap->Plan({1.0 + 0.05 * i, 1.0}, {9.0, 5.0 - 0.05 * i}, InOneSecond());
+    roadmap->Plan({1.0 + 0.05 * i, 1.0}, {9.0, 5.0 - 0.05 * i}, FarDeadline());
   }
   EXPECT_EQ(roadmap->stats().milestones, before.milestones);
   EXPECT_EQ(roadmap->stats().edges, before.edges);
@@ -131,14 +138,14 @@ TEST(RoadmapTest, RepairReroutesAroundANewObstacleAndBackWhenItGoes) {
   const Eigen::Vector2d start(2.0, 1.4), goal(8.0, 1.4);
   const std::vector<Region> door = {{{4.8, 0.9}, {5.2, 1.9}}};
 
-  const PlannedPath short_route = roadmap->Plan(start, goal, InOneSecond());
+  const PlannedPath short_route = roadmap->Plan(start, goal, FarDeadline());
   ASSERT_EQ(short_route.status, PlanStatus::kOk);
   EXPECT_LT(CrossingY(short_route), 2.0);
 
   auto blocked = roadmap->Repaired(MakeWalledRoom(near_closed), nullptr, door);
   ASSERT_TRUE(blocked.ok()) << blocked.status().ToString();
   EXPECT_GT((*blocked)->stats().kept_milestones, roadmap->stats().milestones * 8 / 10);
-  const PlannedPath detour = (*blocked)->Plan(start, goal, InOneSecond());
+  const PlannedPath detour = (*blocked)->Plan(start, goal, FarDeadline());
   ASSERT_EQ(detour.status, PlanStatus::kOk);
   EXPECT_TRUE(PathIsWalkable(**blocked, detour));
   EXPECT_GT(CrossingY(detour), 4.5);
@@ -148,7 +155,7 @@ TEST(RoadmapTest, RepairReroutesAroundANewObstacleAndBackWhenItGoes) {
 
   auto reopened = (*blocked)->Repaired(MakeWalledRoom(both_open), nullptr, door);
   ASSERT_TRUE(reopened.ok());
-  const PlannedPath back = (*reopened)->Plan(start, goal, InOneSecond());
+  const PlannedPath back = (*reopened)->Plan(start, goal, FarDeadline());
   ASSERT_EQ(back.status, PlanStatus::kOk);
   EXPECT_LT(CrossingY(back), 2.0);
   EXPECT_LT(back.length, 1.05 * short_route.length);
@@ -162,8 +169,8 @@ TEST(RoadmapTest, SerialisationRoundTripAnswersTheSame) {
   EXPECT_EQ((*loaded)->stats().milestones, roadmap->stats().milestones);
   EXPECT_EQ((*loaded)->stats().components, roadmap->stats().components);
   EXPECT_EQ((*loaded)->Serialize(), bytes);
-  const PlannedPath a = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, InOneSecond());
-  const PlannedPath b = (*loaded)->Plan({1.0, 1.0}, {9.0, 1.0}, InOneSecond());
+  const PlannedPath a = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, FarDeadline());
+  const PlannedPath b = (*loaded)->Plan({1.0, 1.0}, {9.0, 1.0}, FarDeadline());
   EXPECT_DOUBLE_EQ(a.length, b.length);
 
   EXPECT_EQ(Roadmap::Deserialize(bytes.substr(0, bytes.size() - 3), MakeWalledRoom({{4.0, 0.8}}),
