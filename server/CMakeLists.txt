@@ -39,3 +39,4 @@ target_link_libraries(exomap_server PUBLIC
 find_library(JEMALLOC_LIBRARY NAMES jemalloc REQUIRED)
 add_executable(exomapd main.cc)
 target_link_libraries(exomapd PRIVATE exomap_server CLI11::CLI11 ${JEMALLOC_LIBRARY})
+target_compile_definitions(exomapd PRIVATE EXOMAP_VERSION="${PROJECT_VERSION}")

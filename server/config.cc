@@ -20,7 +20,7 @@ core::Status ReadScalar(const YAML::Node& node, const std::string& key, T* out) 
     *out = node.as<T>();
     return core::Status::Ok();
   } catch (const YAML::Exception& e) {
-    return core::InvalidArgument("config key '" + key + "': cannot read value '" +
+    return core::InvalidArgument("key '" + key + "': cannot read value '" +
                                  node.as<std::string>("") + "'");
   }
 }
@@ -44,7 +44,7 @@ core::Status ReadLimits(const YAML::Node& node, core::UploadLimits* limits) {
     } else if (key == "max_speed_mps") {
       EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &limits->max_speed_mps));
     } else {
-      return core::InvalidArgument("config: unknown key '" + full + "'");
+      return core::InvalidArgument("unknown key '" + full + "'");
     }
   }
   return core::Status::Ok();
@@ -53,14 +53,14 @@ core::Status ReadLimits(const YAML::Node& node, core::UploadLimits* limits) {
 // Reads the keys of a nested mapping `section` (e.g. tls) into strings.
 core::Status ReadPaths(const YAML::Node& node, const std::string& section,
                        const std::vector<std::pair<std::string, std::string*>>& keys) {
-  if (!node.IsMap()) return core::InvalidArgument("config key '" + section + "' must be a mapping");
+  if (!node.IsMap()) return core::InvalidArgument("key '" + section + "' must be a mapping");
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
     const std::string full = section + "." + key;
     auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; });
     if (it == keys.end()) return core::InvalidArgument("unknown key '" + full + "'");
     EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, it->second));
-    if (it->second->empty()) return core::InvalidArgument("config key '" + full + "' is empty");
+    if (it->second->empty()) return core::InvalidArgument("key '" + full + "' is empty");
   }
   return core::Status::Ok();
 }
@@ -140,21 +140,27 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "benchmark_full_replay") s = ReadScalar(v, key, &config->benchmark_full_replay);
     else if (key == "tls") s = ReadTls(v, &config->tls);
     else if (key == "auth") s = ReadAuth(v, &config->auth);
-    else s = core::InvalidArgument("config " + path + ": unknown key '" + key + "'");
+    else s = core::InvalidArgument("unknown key '" + key + "'");
+    // The one place that names the file: the readers above say only which key is wrong.
     if (!s.ok()) return core::InvalidArgument("config " + path + ": " + s.message());
   }
   return core::Status::Ok();
 }
 
+core::Status CheckListenAddress(const std::string& what, const std::string& listen) {
+  const size_t colon = listen.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : listen.substr(colon + 1);
+  const bool number = !port.empty() && port.size() <= 5 &&
+                      port.find_first_not_of("0123456789") == std::string::npos;
+  if (colon == 0 || !number || std::stoi(port) > 65535) {  // stoi: at most 5 digits
+    return core::InvalidArgument(what + " must be HOST:PORT with a port 1-65535 (or 0 to pick a "
+                                 "free one), e.g. 127.0.0.1:50051; got '" + listen + "'");
+  }
+  return core::Status::Ok();
+}
+
 core::Status ValidateConfig(const ServerConfig& config) {
-  const size_t colon = config.listen.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == config.listen.size()) {
-    return core::InvalidArgument("listen address '" + config.listen + "' must be HOST:PORT");
-  }
-  const std::string port = config.listen.substr(colon + 1);
-  if (port.find_first_not_of("0123456789") != std::string::npos || std::stol(port) > 65535) {
-    return core::InvalidArgument("listen port '" + port + "' must be a number 0..65535");
-  }
+  EXOMAP_RETURN_IF_ERROR(CheckListenAddress("listen address", config.listen));
   if (config.max_message_bytes <= 0 || config.max_message_bytes > (2047ll << 20)) {
     return core::InvalidArgument("max_message_bytes must be between 1 and 2047 MiB");
   }

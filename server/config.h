@@ -53,6 +53,10 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config);
 // True for a listen host that only this machine can reach: 127.0.0.0/8, ::1, localhost.
 bool IsLoopbackHost(const std::string& host);
 
+// Ok for HOST:PORT with a port 0..65535 (0: the kernel picks a free one); otherwise an error
+// "<what> must be HOST:PORT with a port 1-65535 ...", so `what` names the flag or key.
+core::Status CheckListenAddress(const std::string& what, const std::string& listen);
+
 // Checks that values are usable (positive limits, host:port form, known log level, TLS
 // cert and key together) and that a listen address other machines can reach has both TLS
 // and a tokens file.

@@ -36,6 +36,18 @@ sigset_t BlockSignals() {
   return signals;
 }
 
+// A usage error as one line on stderr, "exomapd: <message> (see `exomapd --help`)"; --help
+// and --version print to stdout. Returns the exit status: 0 for those two, else 2.
+int ExitOnParseError(CLI::App& app, const CLI::ParseError& e) {
+  if (e.get_exit_code() == 0) return app.exit(e);
+  std::string message = e.what();
+  for (char& c : message) {
+    if (c == '\n') c = ' ';
+  }
+  std::cerr << "exomapd: " << message << " (see `exomapd --help`)\n";
+  return 2;
+}
+
 void SetUpLogging(const std::string& level) {
   auto logger = spdlog::stderr_color_mt("exomapd");
   spdlog::set_default_logger(logger);
@@ -54,7 +66,19 @@ int main(int argc, char** argv) {
   app.add_option("--listen", listen, "HOST:PORT to listen on (default 127.0.0.1:50051; port 0 "
                                      "picks a free one)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn or error");
-  CLI11_PARSE(app, argc, argv);
+  app.set_version_flag("--version", "exomapd " EXOMAP_VERSION);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return ExitOnParseError(app, e);
+  }
+  if (!listen.empty()) {
+    if (exomap::core::Status valid = exomap::server::CheckListenAddress("--listen", listen);
+        !valid.ok()) {
+      std::cerr << "exomapd: " << valid.message() << "\n";
+      return 2;
+    }
+  }
 
   ServerConfig config;
   if (!config_path.empty()) {
