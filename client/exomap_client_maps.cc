@@ -116,7 +116,11 @@ core::StatusOr<ExportedMap> ExomapClient::ExportMap(MapExportFormat format,
     return core::InvalidArgument("cannot write " + partial.string() + " (disk full?)");
   }
   std::filesystem::rename(partial, file, ec);
-  if (ec) return core::InvalidArgument("cannot rename " + partial.string() + ": " + ec.message());
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);  // no half-made file is left on any failure
+    return core::InvalidArgument("cannot write " + file.string() + ": " + ec.message());
+  }
   return result;
 }
 

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <string>
 
 #include "client/connection.h"
 
@@ -25,9 +26,44 @@ inline void AddConnectionFlags(CLI::App& app, Connection* connection) {
                  "command lines are visible to other users");
 }
 
-// Takes the token from $EXOMAP_TOKEN when --token was not given and checks the TLS files.
+// The option group the connection flags are listed under in every --help.
+inline constexpr const char* kConnectionFlagsGroup = "Connection to exomapd (anywhere on the line)";
+
+// Adds the connection flags to `app` and to every subcommand below it, so that they are
+// accepted before or after the subcommand and listed in each subcommand's --help. Call it
+// after the last subcommand was added.
+inline void AddConnectionFlagsEverywhere(CLI::App& app, Connection* connection) {
+  AddConnectionFlags(app, connection);
+  for (const char* flag : {"--server", "--tls-ca", "--tls-cert", "--tls-key", "--token"}) {
+    app.get_option(flag)->group(kConnectionFlagsGroup);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App* s) { return !s->get_name().empty(); })) {
+    AddConnectionFlagsEverywhere(*sub, connection);
+  }
+}
+
+// Ok for HOST:PORT with a port 1..65535 (gRPC target URIs such as unix:PATH or
+// dns:///HOST:PORT are left to gRPC); otherwise an error that says what to type.
+inline core::Status CheckServerAddress(const std::string& address) {
+  if (address.rfind("unix", 0) == 0 || address.find(":/") != std::string::npos) {
+    return core::Status::Ok();
+  }
+  const size_t colon = address.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
+  const bool digits = !port.empty() && port.size() <= 5 &&
+                      port.find_first_not_of("0123456789") == std::string::npos;
+  if (colon == 0 || !digits || std::stoi(port) < 1 || std::stoi(port) > 65535) {
+    return core::InvalidArgument("--server takes HOST:PORT with a port 1-65535, e.g. --server "
+                                 "127.0.0.1:50051; got '" + address + "'");
+  }
+  return core::Status::Ok();
+}
+
+// Takes the token from $EXOMAP_TOKEN when --token was not given, checks the server address
+// (from --server or $EXOMAP_SERVER) and the TLS files.
 inline core::Status FinishConnectionFlags(Connection* connection) {
   TokenFromEnvironment(connection);
+  EXOMAP_RETURN_IF_ERROR(CheckServerAddress(connection->address));
   return CheckConnection(*connection);
 }
 

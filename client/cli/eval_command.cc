@@ -336,7 +336,10 @@ void AddEvalCommands(CLI::App& app, std::function<int()>* action) {
   auto* eval = app.add_subcommand("eval", "Evaluate results locally against ground truth");
   eval->require_subcommand(1);
   auto* traj = eval->add_subcommand(
-      "trajectory", "ATE (after one joint alignment) and RPE of TUM estimates vs ground truth");
+      "trajectory",
+      "ATE (after one joint alignment) and RPE of TUM estimates vs ground truth. Poses are "
+      "matched by time; `exomap export poses` writes the keyframe index as the time of a "
+      "session without timestamps, so two exports of one session match each other");
   traj->add_option("--est", args->est, "estimate TUM file (repeat for several sessions)")
       ->required();
   traj->add_option("--gt", args->gt, "ground-truth TUM file, one per --est")->required();

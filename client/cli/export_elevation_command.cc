@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "client/cli/cli_errors.h"
 #include "client/cli/navigation_commands.h"
 #include "client/exomap_client.h"
 #include "client/navigation_client.h"
@@ -19,11 +20,6 @@ struct ExportElevationArgs {
   int64_t version = 0;
   double threshold = 0.5;
 };
-
-int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << status.ToString() << "\n";
-  return 1;
-}
 
 // The x-y trajectories of the sessions linked to the map frame (disconnected ones have
 // poses in a frame of their own and are left out).

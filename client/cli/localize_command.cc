@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "client/bundle/bundle.h"
+#include "client/cli/cli_errors.h"
 #include "core/common/file_bytes.h"
 #include "client/exomap_client.h"
 #include "client/localization_client.h"
@@ -18,11 +19,6 @@ struct LocalizeArgs {
   std::vector<int64_t> vertices;
   bool json = false;
 };
-
-int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << status.ToString() << "\n";
-  return 1;
-}
 
 
 nlohmann::json PoseJson(const Eigen::Isometry3d& T) {

@@ -1,14 +1,17 @@
 // exomap: the command-line tool for exomapd (upload, sessions, bundles).
-// Errors go to stderr as "exomap: <code>: <message>" with exit status 1; usage errors exit 2.
+// Errors go to stderr as one line, "exomap: <code>: <message>", with exit status 1; usage
+// errors exit with 2 (client/cli/cli_errors.h).
 
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <random>
 
 #include "client/bundle/bundle.h"
 #include "client/bundle/synthetic_bundle.h"
+#include "client/cli/cli_errors.h"
 #include "client/cli/connection_flags.h"
 #include "client/cli/eval_command.h"
 #include "client/cli/import_command.h"
@@ -22,11 +25,6 @@
 namespace exomap::client {
 namespace {
 
-int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << status.ToString() << "\n";
-  return 1;
-}
-
 struct Options {
   Connection server;  // --server, --tls-*, --token
   bool json = false;
@@ -37,6 +35,7 @@ struct Options {
   std::string file;
   int keyframes = 5;
   uint32_t seed = 1;
+  bool seeded = false;  // --seed was given: the bundle, id included, is the seed's
 };
 
 int WaitForMerge(ExomapClient& client, const std::string& id, const Options& o);
@@ -143,12 +142,13 @@ int ExportPoses(const Options& o) {
   ExomapClient client(o.server);
   auto trajectory = client.GetTrajectory(o.id);
   if (!trajectory.ok()) return Fail(trajectory.status());
-  std::vector<core::StampedPose> poses;
-  for (const TrajectoryPose& p : trajectory->poses) poses.push_back({p.timestamp, p.T_map_base});
+  bool index_as_time = false;
+  const std::vector<core::StampedPose> poses = PosesForTum(trajectory->poses, &index_as_time);
   core::Status written = core::WriteTumFile(o.file, poses);
   if (!written.ok()) return Fail(written);
   std::cout << "wrote " << poses.size() << " poses of session " << o.id << " (map version "
             << trajectory->map_version << (trajectory->disconnected ? ", disconnected" : "")
+            << (index_as_time ? "; no timestamps in the session, t is the keyframe index" : "")
             << ") to " << o.file << "\n";
   return 0;
 }
@@ -161,10 +161,29 @@ int Health(const Options& o) {
   return *serving ? 0 : 1;
 }
 
+// A random RFC 4122 version 4 UUID.
+std::string RandomUuid() {
+  std::random_device device;
+  std::uniform_int_distribution<int> byte(0, 255);
+  uint8_t b[16];
+  for (uint8_t& x : b) x = static_cast<uint8_t>(byte(device));
+  b[6] = (b[6] & 0x0f) | 0x40;  // version 4
+  b[8] = (b[8] & 0x3f) | 0x80;  // RFC 4122 variant
+  char out[40];
+  std::snprintf(out, sizeof(out),
+                "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
+                b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14],
+                b[15]);
+  return out;
+}
+
+// Without --seed every run writes a session of its own (a random id), so that two generated
+// bundles upload as two sessions; with --seed the bundle is the seed's, byte for byte.
 int GenerateBundle(const Options& o) {
   SyntheticSessionOptions options;
   options.keyframes = o.keyframes;
   options.seed = o.seed;
+  if (!o.seeded) options.id = RandomUuid();
   core::Session session = MakeSyntheticSession(options);
   core::Status written = WriteBundle(session, o.dir);
   if (!written.ok()) return Fail(written);
@@ -189,8 +208,8 @@ int main(int argc, char** argv) {
   using namespace exomap::client;
   CLI::App app{"exomap: command-line tool for the exomap map server"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "exomap " EXOMAP_VERSION);
   Options o;
-  AddConnectionFlags(app, &o.server);
   int (*action)(const Options&) = nullptr;
   std::function<int()> eval_action;
   AddEvalCommands(app, &eval_action);
@@ -224,7 +243,10 @@ int main(int argc, char** argv) {
   auto* generate = bundle->add_subcommand("generate", "Write a small synthetic test session");
   generate->add_option("DIR", o.dir, "output directory")->required();
   generate->add_option("--keyframes", o.keyframes, "number of keyframes")->check(CLI::Range(1, 1000));
-  generate->add_option("--seed", o.seed, "random seed (same seed, same bundle)");
+  generate->add_option("--seed", o.seed,
+                       "random seed: the same seed writes the same bundle, session id included "
+                       "(without it each run writes a new session id)")
+      ->each([&o](const std::string&) { o.seeded = true; });
   generate->callback([&] { action = GenerateBundle; });
   auto* validate = bundle->add_subcommand("validate", "Check a bundle as the server would");
   validate->add_option("DIR", o.dir, "session bundle directory")->required();
@@ -234,7 +256,10 @@ int main(int argc, char** argv) {
 
   auto* exp = app.add_subcommand("export", "Export parts of the map to files");
   exp->require_subcommand(1);
-  auto* poses = exp->add_subcommand("poses", "A session's optimised poses in the map frame (TUM)");
+  auto* poses = exp->add_subcommand(
+      "poses", "A session's optimised poses in the map frame (TUM); a session without "
+               "timestamps gets the keyframe index 0, 1, 2, ... as t, so two exports of it "
+               "match in `exomap eval trajectory`");
   poses->add_option("--session", o.id, "session id")->required();
   poses->add_option("FILE", o.file, "output TUM file")->required();
   poses->callback([&] { action = ExportPoses; });
@@ -245,15 +270,16 @@ int main(int argc, char** argv) {
   auto* health = app.add_subcommand("health", "Ask exomapd's standard gRPC health service");
   health->callback([&] { action = Health; });
 
+  AddConnectionFlagsEverywhere(app, &o.server);  // after the last subcommand
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return ExitOnParseError(app, e);
   }
   if (exomap::core::Status connection = FinishConnectionFlags(&o.server); !connection.ok()) {
-    std::cerr << "exomap: " << connection.message() << "\n";
-    return 2;
+    return UsageError(connection.message());
   }
+  SetServerAddressForErrors(o.server.address);
   if (eval_action) return eval_action();
   if (import_action) return import_action();
   if (navigation_action) return navigation_action();

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "client/cli/cli_errors.h"
 #include "client/cli/navigation_commands.h"
 #include "client/navigation_client.h"
 #include "core/terrain/terrain_export.h"
@@ -18,11 +19,6 @@ struct PlanArgs {
   std::string from, to, to_label, png;
   bool json = false;
 };
-
-int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << status.ToString() << "\n";
-  return 1;
-}
 
 // Parses "X,Y" (metres).
 core::StatusOr<Eigen::Vector2d> ParsePoint(const std::string& flag, const std::string& text) {

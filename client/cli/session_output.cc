@@ -118,4 +118,18 @@ void PrintSessionDetails(const core::SessionSummary& s, const core::SessionHeade
   out << "\n";
 }
 
+std::vector<core::StampedPose> PosesForTum(const std::vector<TrajectoryPose>& trajectory,
+                                           bool* index_as_time) {
+  *index_as_time = trajectory.size() > 1;
+  for (const TrajectoryPose& p : trajectory) {
+    if (p.timestamp != trajectory.front().timestamp) *index_as_time = false;
+  }
+  std::vector<core::StampedPose> poses;
+  for (const TrajectoryPose& p : trajectory) {
+    const double t = *index_as_time ? static_cast<double>(poses.size()) : p.timestamp;
+    poses.push_back({t, p.T_map_base});
+  }
+  return poses;
+}
+
 }  // namespace exomap::client

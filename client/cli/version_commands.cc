@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "client/cli/cli_errors.h"
 #include "client/cli/session_output.h"
 #include "client/exomap_client.h"
 #include "core/io/ply.h"
@@ -13,9 +14,18 @@
 namespace exomap::client {
 namespace {
 
-int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << status.ToString() << "\n";
-  return 1;
+// Checks a map version argument: a whole number >= 0; `zero` says what 0 means. The message
+// CLI11 prints is "--to: takes a map version number ≥ 0 (0: the empty map), got '-1'".
+CLI::Validator VersionNumber(const std::string& zero) {
+  return CLI::Validator(
+      [zero](std::string& text) -> std::string {
+        if (!text.empty() && text.size() <= 18 &&
+            text.find_first_not_of("0123456789") == std::string::npos) {
+          return "";
+        }
+        return "takes a map version number ≥ 0 (0: " + zero + "), got '" + text + "'";
+      },
+      "", "VersionNumber");
 }
 
 struct VersionArgs {
@@ -147,7 +157,13 @@ int Changes(ExomapClient& client, const VersionArgs& a) {
   return 0;
 }
 
+// Exit status 2 when FILE is a directory: the export needs a file name.
 int Export(ExomapClient& client, const VersionArgs& a, MapExportFormat format) {
+  if (std::filesystem::is_directory(a.path)) {
+    const char* name = format == MapExportFormat::kOctomapBt ? "map.bt" : "map.ply";
+    return UsageError(a.path + " is a directory; give the file to write, e.g. " +
+                      (std::filesystem::path(a.path) / name).string());
+  }
   auto exported = client.ExportMap(format, a.path, a.version);
   if (!exported.ok()) return Fail(exported.status());
   std::cout << "wrote " << a.path << ": map version " << exported->version << ", "
@@ -210,7 +226,7 @@ void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_comm
       "rollback", "Make an earlier map version head; later sessions become rolled_back");
   rollback->add_option("--to", args->version, "the version to roll back to (0: empty map)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(VersionNumber("the empty map"));
   rollback->add_flag("--json", args->json, "print JSON");
   rollback->callback(bind(Rollback));
 
@@ -218,7 +234,7 @@ void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_comm
       "changes", "Write a version's added and removed voxels as added.ply and removed.ply");
   changes->add_option("VERSION", args->version, "map version (0: head)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(VersionNumber("the head"));
   changes->add_option("--out", args->path, "output directory")->required();
   changes->add_flag("--json", args->json, "print JSON");
   changes->add_flag("--with-maps", args->with_maps,
@@ -242,7 +258,7 @@ void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_comm
       "octomap", "The lifelong octree as an OctoMap .bt file (opens in octovis)");
   octomap->add_option("FILE", args->path, "output .bt file")->required();
   octomap->add_option("--version", args->version, "map version (0: head)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(VersionNumber("the head"));
   octomap->callback(bind([](ExomapClient& c, const VersionArgs& a) {
     return Export(c, a, MapExportFormat::kOctomapBt);
   }));
@@ -250,7 +266,7 @@ void AddVersionCommands(CLI::App& app, CLI::App& sessions, CLI::App& export_comm
       "cloud", "The lifelong map's occupied voxel centres as a PLY point cloud");
   cloud->add_option("FILE", args->path, "output .ply file")->required();
   cloud->add_option("--version", args->version, "map version (0: head)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(VersionNumber("the head"));
   cloud->callback(bind([](ExomapClient& c, const VersionArgs& a) {
     return Export(c, a, MapExportFormat::kCloudPly);
   }));

@@ -1,4 +1,5 @@
 #include "client/cli/eval_command.h"
+#include "client/cli/session_output.h"
 
 #include <octomap/OcTree.h>
 
@@ -72,6 +73,37 @@ TEST(EvalCommandTest, MissingFileAndDisjointTimesExitWithOneAndAMessage) {
   EXPECT_NE(err2.str().find("no estimate pose"), std::string::npos) << err2.str();
   std::filesystem::remove(gt);
   std::filesystem::remove(late);
+}
+
+// `exomap export poses` of a session without timestamps (every pose at t = 0) writes the
+// keyframe index as t, so that `exomap eval trajectory` takes two exports of it.
+TEST(EvalCommandTest, PosesExportedWithoutTimestampsAreEvaluated) {
+  std::vector<TrajectoryPose> trajectory(20);
+  for (size_t i = 0; i < trajectory.size(); ++i) {
+    trajectory[i].vertex_id = static_cast<int64_t>(i);
+    trajectory[i].T_map_base.translation = Eigen::Vector3d(0.1 * i, 0.02 * i * i, 0);
+  }
+  bool index_as_time = false;
+  const std::vector<core::StampedPose> poses = PosesForTum(trajectory, &index_as_time);
+  EXPECT_TRUE(index_as_time);
+  ASSERT_EQ(poses.size(), 20u);
+  EXPECT_EQ(poses[7].t, 7.0);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("untimed_" + std::to_string(getpid()) + ".txt");
+  ASSERT_TRUE(core::WriteTumFile(path, poses).ok());
+  EvalTrajectoryArgs args;
+  args.est = {path.string()};
+  args.gt = {path.string()};
+  args.json = true;
+  std::ostringstream out, err;
+  EXPECT_EQ(RunEvalTrajectory(args, out, err), 0) << err.str();
+  if (err.str().empty()) EXPECT_EQ(nlohmann::json::parse(out.str())["pairs"], 20);
+  std::filesystem::remove(path);
+
+  // Real timestamps are kept.
+  for (size_t i = 0; i < trajectory.size(); ++i) trajectory[i].timestamp = 100 + 0.5 * i;
+  EXPECT_EQ(PosesForTum(trajectory, &index_as_time)[3].t, 101.5);
+  EXPECT_FALSE(index_as_time);
 }
 
 // ---- eval changes / eval map ----
