@@ -231,13 +231,15 @@ TEST_F(VersionsTest, ExportAfterRollbackIsByteIdenticalToTheVersionsOwn) {
   StartEmpty();
   std::string outcome;
   UploadAndMerge(7, &outcome);
-  if (outcome.rfind("rejected", 0) == 0) GTEST_SKIP() << "the merge refused the walk: " << outcome;
+  // The first walk onto an empty map has nothing to be refused against, and every merged
+  // version carries its octree: either going wrong is a regression, so it fails (it used to
+  // skip, which hid exactly the regressions this test is for).
+  ASSERT_FALSE(outcome.empty()) << "the upload of the first walk failed";
+  ASSERT_THAT(outcome, ::testing::Not(::testing::StartsWith("rejected")))
+      << "the merge refused the first walk onto an empty map";
   const auto at_v1 = dir_.path() / "v1.bt";
   CommandResult first = Cli({"export", "octomap", at_v1.string()});
-  if (first.exit_code != 0 && first.err.find("has no octree") != std::string::npos) {
-    GTEST_SKIP() << "map versions carry no octree blobs yet: " << first.err;
-  }
-  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_EQ(first.exit_code, 0) << "version 1 cannot be exported: " << first.err;
   EXPECT_THAT(first.out, HasSubstr("map version 1"));
   UploadAndMerge(8);
   UploadAndMerge(9);
