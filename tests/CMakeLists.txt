@@ -2,16 +2,48 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# exomap_add_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, discovered by ctest.
+# exomap_add_test(NAME SOURCES ... LIBS ... [DATA_TESTS pattern...] [FIXTURE_BAG_TESTS pattern...]):
+# one GoogleTest executable, discovered by ctest.
 # Tests find the source tree (and ../shared/data beside it) through EXOMAP_SOURCE_DIR.
+# DATA_TESTS: gtest filter patterns (Suite.Name, * as wildcard) of the tests that need that
+# real data; they get the ctest label `data`, skip naming the missing path when it is
+# absent, and deploy/test.sh fails when one skips while ../shared/data exists.
+# FIXTURE_BAG_TESTS: tests that also need the ROS 2 bags tests/import/fixtures generates
+# from it (node and its npm packages): labels `data` and `fixture_bags`.
 function(exomap_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;DATA_TESTS;FIXTURE_BAG_TESTS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     EXOMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EXOMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  set(labelled ${T_DATA_TESTS} ${T_FIXTURE_BAG_TESTS})
+  if(NOT labelled)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    return()
+  endif()
+  # One discovery per label set, each listing only its tests (ctest names stay Suite.Name).
+  list(JOIN labelled ":" all_labelled)
+  gtest_discover_tests(${name} TEST_FILTER "-${all_labelled}" DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 900)
+  if(T_DATA_TESTS)
+    list(JOIN T_DATA_TESTS ":" data_filter)
+    gtest_discover_tests(${name} TEST_FILTER "${data_filter}" DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT 900 LABELS data)
+  endif()
+  if(T_FIXTURE_BAG_TESTS)
+    # gtest_discover_tests cannot pass a two-item LABELS, so the names it found get both
+    # labels in a ctest include file read after its own.
+    list(JOIN T_FIXTURE_BAG_TESTS ":" bag_filter)
+    gtest_discover_tests(${name} TEST_FILTER "${bag_filter}" DISCOVERY_TIMEOUT 60
+      TEST_LIST ${name}_fixture_bag_tests PROPERTIES TIMEOUT 900)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_fixture_bag_labels.cmake)
+    file(WRITE ${labels_file}
+      "if(${name}_fixture_bag_tests)\n"
+      "  set_tests_properties(\${${name}_fixture_bag_tests} PROPERTIES LABELS \"data;fixture_bags\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
 endfunction()
 
 # exomap_add_benchmark(NAME SOURCES ... LIBS ...): a Google Benchmark executable in

@@ -40,7 +40,8 @@ class RosbagTestBags : public ::testing::TestWithParam<std::string> {};
 TEST_P(RosbagTestBags, TopicsTypesAndCountsMatchMetadata) {
   const fs::path bag = kBags / GetParam();
   if (!fs::exists(bag / "metadata.yaml")) {
-    GTEST_SKIP() << "rosbag2's test bags are not in the real-data folder beside the checkout";
+    GTEST_SKIP() << "rosbag2's test bag is not in the real-data folder: "
+                 << (bag / "metadata.yaml").lexically_normal().string();
   }
   const auto expected = ReadMetadata(bag);
   ASSERT_FALSE(expected.empty());
@@ -92,7 +93,10 @@ TEST(RosbagTalker, StringsDecodeTheSameInBothFormats) {
   std::map<std::string, std::vector<std::string>> text;
   for (const char* format : {"mcap", "sqlite3"}) {
     const fs::path bag = kBags / format / "talker";
-    if (!fs::exists(bag)) GTEST_SKIP() << "rosbag2's test bags are not in the real-data folder";
+    if (!fs::exists(bag)) {
+      GTEST_SKIP() << "rosbag2's test bag is not in the real-data folder: "
+                   << bag.lexically_normal().string();
+    }
     auto reader = OpenBag(bag);
     ASSERT_TRUE(reader.ok()) << reader.status().ToString();
     core::Status read = (*reader)->Read({"/topic"}, [&](const BagMessage& m) {

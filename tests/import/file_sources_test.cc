@@ -12,6 +12,7 @@
 #include "import/importers.h"
 #include "import/optical_mount.h"
 #include "tests/import/fixture_bags.h"
+#include "tests/missing_data.h"
 
 namespace exomap::import {
 namespace {
@@ -37,9 +38,8 @@ core::Status WriteAndValidate(const core::Session& s, const std::string& name) {
 TEST(EurocImport, StereoFolderImportsWithDepthAndMatchesTheBag) {
   const fs::path dir = RealData() / "euroc_images" / "V1_01_start";
   const fs::path gt = RealData() / "euroc_groundtruth" / "V1_01_easy.txt";
-  if (!fs::exists(dir / "cam1" / "sensor.yaml") || !fs::exists(gt)) {
-    GTEST_SKIP() << "EuRoC data not in the real-data folder beside the checkout";
-  }
+  const std::string missing = exomap::testing::MissingData({dir / "cam1" / "sensor.yaml", gt});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   EurocOptions e;
   e.trajectory = gt.string();
   ImportOptions o = EveryFrame();
@@ -106,7 +106,8 @@ fs::path Kinect5Camera(const fs::path& out) {
 
 TEST(FramesImport, Kinect5AsTwoSessions) {
   const fs::path k5 = RealData() / "rgbd_frames" / "kinect5";
-  if (!fs::exists(k5 / "pose.txt")) GTEST_SKIP() << "kinect5 not in the real-data folder";
+  const std::string missing = exomap::testing::MissingData({k5 / "pose.txt"});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   const fs::path tmp = Temp("kinect5");
   FramesOptions f;
   f.images = (k5 / "color").string();
@@ -156,7 +157,8 @@ TEST(FramesImport, Kinect5AsTwoSessions) {
 
 TEST(TumRgbdImport, AssociatesColourDepthAndTrajectory) {
   const fs::path pair = RealData() / "rgbd_frames" / "pnp_pair";
-  if (!fs::exists(pair / "1_depth.png")) GTEST_SKIP() << "pnp_pair not in the real-data folder";
+  const std::string missing = exomap::testing::MissingData({pair / "1_depth.png"});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   const fs::path dir = Temp("tum");
   std::ofstream(dir / "rgb.txt") << "# color images\n10.000 " << (pair / "1.png").string()
                                  << "\n11.000 " << (pair / "2.png").string() << "\n";

@@ -43,8 +43,9 @@ fs::path FixtureBags(std::string* why) {
   static std::string problem;
   std::call_once(once, [] {
     const fs::path fixtures = fs::path(EXOMAP_SOURCE_DIR) / "tests" / "import" / "fixtures";
-    if (!fs::exists(RealData() / "euroc_images" / "loop_pairs" / "left_img_0.png")) {
-      problem = "the EuRoC images are not in the real-data folder beside the checkout";
+    const fs::path images = RealData() / "euroc_images" / "loop_pairs" / "left_img_0.png";
+    if (!fs::exists(images)) {
+      problem = "real data missing: " + images.lexically_normal().string();
       return;
     }
     if (std::system("command -v node >/dev/null 2>&1") != 0) {

@@ -23,6 +23,7 @@
 #include "core/registration/stereo_depth.h"
 #include "tests/import/fixture_bags.h"
 #include "tests/integration/daemon_process.h"
+#include "tests/missing_data.h"
 
 namespace exomap::import {
 namespace {
@@ -69,7 +70,8 @@ fs::path WriteCamera(const fs::path& out) {
 
 TEST(Kinect5Merge, TwoImportedSessionsUploadAndRegisterAsPoseTxtSays) {
   const fs::path k5 = testing::RealData() / "rgbd_frames" / "kinect5";
-  if (!fs::exists(k5 / "pose.txt")) GTEST_SKIP() << "kinect5 not in the real-data folder";
+  const std::string missing = exomap::testing::MissingData({k5 / "pose.txt"});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   exomap::testing::TempDir tmp;
   const auto truth = ReadPoseTxt(k5 / "pose.txt");
   ASSERT_EQ(truth.size(), 5u);

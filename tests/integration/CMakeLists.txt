@@ -12,7 +12,7 @@ exomap_add_test(integration_planning_demo_test SOURCES planning_demo_test.cc LIB
 exomap_add_test(integration_localize_test SOURCES localize_test.cc map_truth.cc
   LIBS ${daemon_test_libs})
 exomap_add_test(integration_localize_euroc_test SOURCES localize_euroc_test.cc map_truth.cc
-  LIBS ${daemon_test_libs})
+  LIBS ${daemon_test_libs} DATA_TESTS *)
 foreach(t integration_daemon_test integration_crash_test integration_malformed_upload_test
     integration_versions_test integration_planning_demo_test integration_localize_test
     integration_localize_euroc_test)

@@ -11,6 +11,7 @@
 #include "client/localization_client.h"
 #include "tests/integration/daemon_process.h"
 #include "tests/integration/map_truth.h"
+#include "tests/missing_data.h"
 
 namespace exomap::testing {
 namespace {
@@ -27,9 +28,8 @@ CommandResult Import(const fs::path& out, const std::string& frames) {
 }
 
 TEST(LocalizeEurocTest, LaterRealFramesAreFoundWithinFiveCentimetres) {
-  if (!fs::exists(kData / "euroc_images" / "V1_01_start")) {
-    GTEST_SKIP() << "EuRoC images are not in the real-data folder beside the checkout";
-  }
+  const std::string missing = exomap::testing::MissingData({kData / "euroc_images" / "V1_01_start"});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   TempDir dir;
   CommandResult map_import = Import(dir.path() / "map", "1:32");
   ASSERT_EQ(map_import.exit_code, 0) << map_import.err;

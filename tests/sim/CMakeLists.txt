@@ -34,11 +34,18 @@ target_sources(exomap_sim PRIVATE
 )
 add_executable(exomap-sim-import import/import_main.cc)
 target_link_libraries(exomap-sim-import PRIVATE exomap_sim CLI11::CLI11)
-exomap_add_test(tum_io_test SOURCES tum_io_test.cc LIBS exomap_sim)
-exomap_add_test(occupancy_import_test SOURCES occupancy_import_test.cc LIBS exomap_sim)
-exomap_add_test(sdf_import_test SOURCES sdf_import_test.cc LIBS exomap_sim)
-exomap_add_test(textures_photo_test SOURCES textures_photo_test.cc LIBS exomap_sim)
-exomap_add_test(euroc_scenario_test SOURCES euroc_scenario_test.cc LIBS exomap_sim)
+exomap_add_test(tum_io_test SOURCES tum_io_test.cc LIBS exomap_sim
+  DATA_TESTS TumIoTest.ReadsRealEurocFilesWithTheirPathLengths)
+exomap_add_test(occupancy_import_test SOURCES occupancy_import_test.cc LIBS exomap_sim
+  DATA_TESTS OccupancyImportTest.WillowBuildingImportsWithLabels)
+exomap_add_test(sdf_import_test SOURCES sdf_import_test.cc LIBS exomap_sim
+  DATA_TESTS SdfImportTest.Turtlebot3HouseImportsWallsFurnitureAndLabels)
+exomap_add_test(textures_photo_test SOURCES textures_photo_test.cc LIBS exomap_sim
+  DATA_TESTS PhotoTexturesTest.RealPhotoWallsGiveOrbFeatures)
+exomap_add_test(euroc_scenario_test SOURCES euroc_scenario_test.cc LIBS exomap_sim
+  DATA_TESTS EurocScenarioTest.OneFlightUsesRealGroundTruthAndRealOdometry
+    EurocScenarioTest.SixSessionsTwoDaysAndDayTwoChanges
+    EurocScenarioTest.SameSeedGivesByteIdenticalBundles)
 # --- end simB ---
 
 # --- simA tests ---

@@ -84,7 +84,7 @@ TEST(TumIoTest, InterpolatesLinearlyAndSlerps) {
 
 TEST(TumIoTest, ReadsRealEurocFilesWithTheirPathLengths) {
   if (!std::filesystem::exists(kData / "euroc_groundtruth")) {
-    GTEST_SKIP() << "real data not found at " << kData.string()
+    GTEST_SKIP() << "real data not found: " << (kData / "euroc_groundtruth").lexically_normal().string()
                  << " (../shared/data beside the checkout); skipping the EuRoC check";
   }
   auto gt = ReadTum(kData / "euroc_groundtruth" / "V1_02_medium.txt");

@@ -7,4 +7,6 @@ exomap_add_test(recognition_test
     keyframe_database_test.cc
     orb_features_test.cc
     vocabulary_test.cc
-  LIBS exomap_core)
+  LIBS exomap_core
+  DATA_TESTS Dbow2YamlTest.KimeraVocabularyLoadsAsDbow2WroteIt Dbow2YamlTest.EarlyDbow3Layout*
+    EurocRecognitionTest.*)

@@ -78,7 +78,10 @@ void ExpectLoopPairsRankFirst(const Vocabulary& voc) {
 }
 
 TEST(EurocRecognitionTest, LoopPairsRankFirstWithVocabularyTrainedOnTheStartFrames) {
-  if (!Frames().ok) GTEST_SKIP() << "shared data absent: " << DataDir() / "euroc_images";
+  if (!Frames().ok) {
+    GTEST_SKIP() << "shared data absent: " << DataDir() / "euroc_images"
+                 << " (V1_01_start/cam0/data with 48 frames, loop_pairs/left_img_0..3.png)";
+  }
   VocabularyTrainingOptions options;  // k = 10, L = 4: up to 10,000 words
   StatusOr<VocabularyTrainingResult> r = TrainVocabulary(Frames().start_descriptors, options);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
@@ -87,7 +90,11 @@ TEST(EurocRecognitionTest, LoopPairsRankFirstWithVocabularyTrainedOnTheStartFram
 
 TEST(EurocRecognitionTest, LoopPairsRankFirstWithKimeraVocabulary) {
   const fs::path voc = DataDir() / "vocabulary" / "kimera_small_voc_k9L3.yml.gz";
-  if (!Frames().ok || !fs::exists(voc)) GTEST_SKIP() << "shared data absent: " << DataDir();
+  if (!fs::exists(voc)) GTEST_SKIP() << "shared data absent: " << voc;
+  if (!Frames().ok) {
+    GTEST_SKIP() << "shared data absent: " << DataDir() / "euroc_images"
+                 << " (V1_01_start/cam0/data with 48 frames, loop_pairs/left_img_0..3.png)";
+  }
   StatusOr<Dbow2YamlResult> r = LoadDbow2YamlVocabulary(voc.string());
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   ExpectLoopPairsRankFirst(r->vocabulary);

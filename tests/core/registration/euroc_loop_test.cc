@@ -13,6 +13,7 @@
 #include "core/registration/pnp_registration.h"
 #include "core/registration/stereo_depth.h"
 #include "tests/core/registration/synthetic_scene.h"
+#include "tests/missing_data.h"
 
 namespace exomap::core::registration {
 namespace {
@@ -73,10 +74,9 @@ TEST(EurocLoopTest, RecoversRelativeBodyPoseOfRealLoopClosures) {
   const fs::path pairs = kData / "euroc_images" / "loop_pairs";
   const fs::path gt_file = kData / "euroc_groundtruth" / "V1_01_easy.txt";
   const fs::path cams = kData / "euroc_images" / "V1_01_start";
-  if (!fs::exists(pairs / "left_img_0.png") || !fs::exists(gt_file) ||
-      !fs::exists(cams / "cam1" / "sensor.yaml")) {
-    GTEST_SKIP() << "EuRoC data not found under " << kData << " (optional real-data check)";
-  }
+  const std::string missing =
+      exomap::testing::MissingData({pairs / "left_img_0.png", gt_file, cams / "cam1" / "sensor.yaml"});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   StereoCalibration calib;
   cv::Size size_left, size_right;
   ASSERT_TRUE(ReadEurocCamera(cams / "cam0" / "sensor.yaml", &calib.K_left, &calib.dist_left,

@@ -5,4 +5,4 @@ exomap_add_test(place_clusters_test SOURCES place_clusters_test.cc LIBS exomap_c
 exomap_add_test(merged_elevation_test SOURCES merged_elevation_test.cc LIBS exomap_core)
 exomap_add_test(elevation_serialization_test SOURCES elevation_serialization_test.cc LIBS exomap_core)
 exomap_add_test(terrain_export_test SOURCES terrain_export_test.cc LIBS exomap_core)
-exomap_add_test(terrain_data_test SOURCES terrain_data_test.cc LIBS exomap_core)
+exomap_add_test(terrain_data_test SOURCES terrain_data_test.cc LIBS exomap_core DATA_TESTS *)
