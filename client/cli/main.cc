@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
-#include <iomanip>
 #include <iostream>
 #include <random>
 
@@ -16,6 +15,7 @@
 #include "client/cli/eval_command.h"
 #include "client/cli/import_command.h"
 #include "client/cli/localize_command.h"
+#include "client/cli/merge_progress.h"
 #include "client/cli/navigation_commands.h"
 #include "client/cli/session_output.h"
 #include "client/cli/version_commands.h"
@@ -38,8 +38,6 @@ struct Options {
   bool seeded = false;  // --seed was given: the bundle, id included, is the seed's
 };
 
-int WaitForMerge(ExomapClient& client, const std::string& id, const Options& o);
-
 int Upload(const Options& o) {
   ExomapClient client(o.server);
   const bool show_progress = !o.json && isatty(fileno(stderr));
@@ -53,7 +51,7 @@ int Upload(const Options& o) {
       std::cout << (result->already_stored ? "already stored: " : "stored: ") << result->session.id
                 << "\n";
     }
-    return WaitForMerge(client, result->session.id, o);
+    return FollowMerge(client, result->session.id, o.json);
   }
   if (o.json) {
     nlohmann::json j = SummaryToJson(result->session);
@@ -65,37 +63,6 @@ int Upload(const Options& o) {
               << " vertices, " << result->session.keyframe_count << " keyframes)\n";
   }
   return 0;
-}
-
-// Follows the merge of a just-uploaded session with a progress bar on stderr; prints the
-// outcome. Exit status 1 when the merge rejected the session.
-int WaitForMerge(ExomapClient& client, const std::string& id, const Options& o) {
-  const bool show_progress = !o.json && isatty(fileno(stderr));
-  auto last = client.WatchSession(id, [&](const MergeProgress& p) {
-    if (!show_progress) return;
-    const int width = 30, filled = static_cast<int>(p.fraction * width + 0.5);
-    std::cerr << "\r" << std::left << std::setw(13) << p.stage << " ["
-              << std::string(filled, '#') << std::string(width - filled, ' ') << "] "
-              << p.keyframes_done << " keyframes, " << p.candidates << " candidates, "
-              << p.inter_session_edges << " edges   " << std::flush;
-  });
-  if (show_progress) std::cerr << "\n";
-  if (!last.ok()) return Fail(last.status());
-  const char* state = core::SessionStateName(last->state);
-  if (o.json) {
-    std::cout << nlohmann::json{{"session_id", id},
-                                {"state", state},
-                                {"reason", last->reason},
-                                {"map_version", last->map_version},
-                                {"inter_session_edges", last->inter_session_edges}}
-                     .dump(2)
-              << "\n";
-  } else {
-    std::cout << "merge: " << state << (last->reason.empty() ? "" : " (" + last->reason + ")");
-    if (last->map_version > 0) std::cout << ", map version " << last->map_version;
-    std::cout << ", " << last->inter_session_edges << " inter-session edges\n";
-  }
-  return last->state == core::SessionState::kRejected ? 1 : 0;
 }
 
 int ListSessions(const Options& o) {
@@ -220,7 +187,8 @@ int main(int argc, char** argv) {
   auto* upload = app.add_subcommand("upload", "Upload a session bundle directory");
   upload->add_option("DIR", o.dir, "session bundle directory")->required()->check(CLI::ExistingDirectory);
   upload->add_flag("--json", o.json, "print the result as JSON");
-  upload->add_flag("--wait", o.wait, "follow the merge into the map and print its outcome");
+  upload->add_flag("--wait", o.wait,
+                  "follow the merge into the map (progress on stderr) and print its outcome");
   upload->callback([&] { action = Upload; });
 
   auto* sessions = app.add_subcommand("sessions", "List, show and delete stored sessions");

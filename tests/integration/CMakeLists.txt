@@ -11,11 +11,12 @@ exomap_add_test(integration_versions_test SOURCES versions_test.cc seeded_store.
 exomap_add_test(integration_planning_demo_test SOURCES planning_demo_test.cc LIBS ${daemon_test_libs})
 exomap_add_test(integration_localize_test SOURCES localize_test.cc map_truth.cc
   LIBS ${daemon_test_libs})
+exomap_add_test(integration_cli_tools_test SOURCES cli_tools_test.cc LIBS ${daemon_test_libs})
 exomap_add_test(integration_localize_euroc_test SOURCES localize_euroc_test.cc map_truth.cc
   LIBS ${daemon_test_libs} DATA_TESTS *)
 foreach(t integration_daemon_test integration_crash_test integration_malformed_upload_test
     integration_versions_test integration_planning_demo_test integration_localize_test
-    integration_localize_euroc_test)
+    integration_localize_euroc_test integration_cli_tools_test)
   add_dependencies(${t} exomapd exomap)
 endforeach()
 add_dependencies(integration_planning_demo_test exomap-sim)
