@@ -65,6 +65,12 @@ int Upload(const Options& o) {
   return 0;
 }
 
+// Follows one session's merge until it ends (see FollowMerge); exit 0 when it is in the map.
+int WatchSession(const Options& o) {
+  ExomapClient client(o.server);
+  return FollowMerge(client, o.id, o.json);
+}
+
 int ListSessions(const Options& o) {
   ExomapClient client(o.server);
   auto sessions = client.ListSessions();
@@ -191,7 +197,7 @@ int main(int argc, char** argv) {
                   "follow the merge into the map (progress on stderr) and print its outcome");
   upload->callback([&] { action = Upload; });
 
-  auto* sessions = app.add_subcommand("sessions", "List, show and delete stored sessions");
+  auto* sessions = app.add_subcommand("sessions", "List, show, watch and delete stored sessions");
   sessions->require_subcommand(1);
   auto* list = sessions->add_subcommand("list", "List stored sessions in upload order");
   list->add_flag("--json", o.json, "print JSON");
@@ -205,6 +211,12 @@ int main(int argc, char** argv) {
   del->add_option("ID", o.id, "session id")->required();
   del->add_flag("--json", o.json, "print JSON");
   del->callback([&] { action = DeleteSession; });
+  auto* watch = sessions->add_subcommand(
+      "watch", "Follow a session's merge until it ends and print its state (exit 0: merged or "
+               "disconnected, 1: rejected or rolled back); a session already done is reported at once");
+  watch->add_option("ID", o.id, "session id")->required();
+  watch->add_flag("--json", o.json, "print the outcome as JSON (no progress)");
+  watch->callback([&] { action = WatchSession; });
 
   auto* bundle = app.add_subcommand("bundle", "Make and check session bundles locally");
   bundle->require_subcommand(1);

@@ -1,5 +1,6 @@
 // The CLI in the tools robotics engineers already use, against a real exomapd: `upload
-// --wait` through a pipe (CI logs) prints plain progress lines.
+// --wait` through a pipe (CI logs) prints plain progress lines, and `sessions watch` follows
+// a merge to its end.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -84,6 +85,28 @@ TEST_F(CliToolsTest, UploadWaitThroughAPipePrintsPlainProgressLines) {
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");
   EXPECT_EQ(json::parse(quiet.out)["state"], "merged");
+}
+
+TEST_F(CliToolsTest, SessionsWatchFollowsAMergeToItsEndAndReportsADoneSessionAtOnce) {
+  const std::string first = Upload(Bundle("first"));
+  CommandResult watched = Cli({"sessions", "watch", first});
+  EXPECT_EQ(watched.exit_code, 0) << watched.err;
+  EXPECT_THAT(watched.out, HasSubstr("merge: merged, map version 1"));
+
+  // Already merged: the same answer at once, also as JSON.
+  CommandResult again = Cli({"sessions", "watch", first, "--json"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(json::parse(again.out)["state"], "merged");
+
+  // Another building: disconnected, with the reason; still exit 0 (it is in the map).
+  const std::string other = Upload(Bundle("other", {"--seed", "8"}));
+  CommandResult disconnected = Cli({"sessions", "watch", other});
+  EXPECT_EQ(disconnected.exit_code, 0) << disconnected.err;
+  EXPECT_THAT(disconnected.out, HasSubstr("merge: disconnected (no keyframe registered"));
+
+  CommandResult unknown = Cli({"sessions", "watch", "00000000-0000-4000-8000-000000000000"});
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_THAT(unknown.err, HasSubstr("not found"));
 }
 
 }  // namespace
