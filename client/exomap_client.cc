@@ -23,6 +23,23 @@ core::StatusCode CodeFromGrpc(grpc::StatusCode code) {
   }
 }
 
+core::StatusOr<core::InterSessionEdge> FromProto(const v1::MapEdge& in) {
+  if (in.information_size() != 36) {
+    return core::InvalidArgument("map edge " + in.from_session() + "/" +
+                                 std::to_string(in.from_vertex()) + " -> " + in.to_session() +
+                                 "/" + std::to_string(in.to_vertex()) + ": information has " +
+                                 std::to_string(in.information_size()) + " values, not 36");
+  }
+  core::InterSessionEdge edge;
+  edge.from_session = in.from_session();
+  edge.from_vertex = in.from_vertex();
+  edge.to_session = in.to_session();
+  edge.to_vertex = in.to_vertex();
+  edge.T_from_to = convert::FromProto(in.t_from_to());
+  for (int i = 0; i < 36; ++i) edge.information(i / 6, i % 6) = in.information(i);
+  return edge;
+}
+
 core::StatusOr<UploadResult> ToResult(const v1::UploadSessionResponse& response) {
   core::StatusOr<core::SessionSummary> summary = convert::FromProto(response.session());
   if (!summary.ok()) return summary.status();
@@ -182,9 +199,14 @@ core::StatusOr<Trajectory> ExomapClient::GetTrajectory(const std::string& sessio
   v1::GetTrajectoryResponse response;
   grpc::Status status = maps_->GetTrajectory(context.get(), request, &response);
   if (!status.ok()) return FromGrpcStatus(status);
-  Trajectory trajectory{response.map_version(), response.disconnected(), {}};
+  Trajectory trajectory{response.map_version(), response.disconnected(), {}, {}};
   for (const v1::StampedPose& p : response.poses()) {
     trajectory.poses.push_back({p.vertex_id(), p.timestamp(), convert::FromProto(p.pose())});
+  }
+  for (const v1::MapEdge& e : response.map_edges()) {
+    core::StatusOr<core::InterSessionEdge> edge = FromProto(e);
+    if (!edge.ok()) return edge.status();
+    trajectory.map_edges.push_back(std::move(edge).value());
   }
   return trajectory;
 }

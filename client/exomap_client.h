@@ -69,6 +69,9 @@ struct Trajectory {
   int64_t map_version = 0;
   bool disconnected = false;
   std::vector<TrajectoryPose> poses;
+  // The edges merges added with an end in this session (inter-session edges both ways,
+  // merge-found loops within it); `inliers` is not sent and stays 0.
+  std::vector<core::InterSessionEdge> map_edges;
 };
 
 // One map version as ListVersions reports it.
@@ -141,7 +144,8 @@ class ExomapClient {
                                              const std::function<void(const MergeProgress&)>& on_progress = {},
                                              std::chrono::seconds timeout = std::chrono::seconds(3600));
 
-  // Returns a merged session's optimised trajectory in the map frame.
+  // Returns a merged session's optimised trajectory in the map frame and the merge-made
+  // edges that touch it. INVALID_ARGUMENT when an edge's information is not 36 values.
   core::StatusOr<Trajectory> GetTrajectory(const std::string& session_id);
 
   // Returns every map version, oldest first, and the head (0 when the map is empty).

@@ -13,6 +13,7 @@
 #include "client/cli/cli_errors.h"
 #include "client/cli/connection_flags.h"
 #include "client/cli/eval_command.h"
+#include "client/cli/export_graph_command.h"
 #include "client/cli/import_command.h"
 #include "client/cli/localize_command.h"
 #include "client/cli/merge_progress.h"
@@ -244,6 +245,7 @@ int main(int argc, char** argv) {
   poses->add_option("FILE", o.file, "output TUM file")->required();
   poses->callback([&] { action = ExportPoses; });
   AddExportElevationCommand(*exp, &o.server, &navigation_action);
+  AddExportGraphCommand(*exp, &o.server, &navigation_action);
   std::function<int()> version_action;
   AddVersionCommands(app, *sessions, *exp, &o.server, &version_action);
 

@@ -38,6 +38,17 @@ MergeProgressEvent FinalEventFromStore(const core::SessionSummary& s) {
   return e;
 }
 
+void ToProto(const core::InterSessionEdge& in, v1::MapEdge* out) {
+  out->set_from_session(in.from_session);
+  out->set_from_vertex(in.from_vertex);
+  out->set_to_session(in.to_session);
+  out->set_to_vertex(in.to_vertex);
+  convert::ToProto(in.T_from_to, out->mutable_t_from_to());
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) out->add_information(in.information(r, c));
+  }
+}
+
 }  // namespace
 
 grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
@@ -91,6 +102,9 @@ grpc::Status HandleGetTrajectory(ServiceContext& ctx, const v1::GetTrajectoryReq
     out->set_vertex_id(v.id);
     out->set_timestamp(v.timestamp);
     convert::ToProto(pose->second, out->mutable_pose());
+  }
+  for (const core::InterSessionEdge& e : head->inter_session_edges) {
+    if (e.from_session == id || e.to_session == id) ToProto(e, response->add_map_edges());
   }
   return grpc::Status::OK;
 }

@@ -16,7 +16,8 @@ grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
                                 const v1::WatchSessionRequest& request,
                                 grpc::ServerWriter<v1::MergeProgress>* writer);
 
-// MapService.GetTrajectory: a merged session's optimised poses at the head version.
+// MapService.GetTrajectory: a merged session's optimised poses at the head version and the
+// merge-made edges (inter-session edges, merge-found loops) with an end in it.
 grpc::Status HandleGetTrajectory(ServiceContext& ctx, const v1::GetTrajectoryRequest& request,
                                  v1::GetTrajectoryResponse* response);
 

@@ -1,10 +1,13 @@
 // The CLI in the tools robotics engineers already use, against a real exomapd: `upload
-// --wait` through a pipe (CI logs) prints plain progress lines, and `sessions watch` follows
-// a merge to its end.
+// --wait` through a pipe (CI logs) prints plain progress lines, `sessions watch` follows a
+// merge to its end, and `export graph` writes a g2o file that a parser of ours does not
+// write (a few lines of Python) reads with the counts the CLI reports.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <regex>
 #include <nlohmann/json.hpp>
 
@@ -107,6 +110,103 @@ TEST_F(CliToolsTest, SessionsWatchFollowsAMergeToItsEndAndReportsADoneSessionAtO
   CommandResult unknown = Cli({"sessions", "watch", "00000000-0000-4000-8000-000000000000"});
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_THAT(unknown.err, HasSubstr("not found"));
+}
+
+// A g2o reader that is not ours: counts VERTEX_SE3:QUAT and EDGE_SE3:QUAT lines with the
+// standard field counts, checks ids are unique and every edge's ends exist, and prints the
+// counts as JSON (an exception, and a non-zero exit, on anything else).
+constexpr const char* kPythonG2oReader = R"(import json, sys
+vertices, edges, sessions = {}, [], []
+for line in open(sys.argv[1]):
+    f = line.split()
+    if not f:
+        continue
+    if f[0] == '#':
+        if len(f) > 1 and f[1] == 'session':
+            sessions.append({'id': f[2], 'first_id': int(f[4]), 'vertices': int(f[6])})
+        continue
+    if f[0] == 'VERTEX_SE3:QUAT':
+        assert len(f) == 9, line
+        i = int(f[1])
+        assert i not in vertices, 'duplicate vertex %d' % i
+        vertices[i] = [float(x) for x in f[2:]]
+    elif f[0] == 'EDGE_SE3:QUAT':
+        assert len(f) == 31, line
+        edges.append((int(f[1]), int(f[2]), [float(x) for x in f[3:]]))
+    else:
+        raise ValueError('unknown tag ' + f[0])
+for a, b, _ in edges:
+    assert a in vertices and b in vertices, (a, b)
+def session_of(i):
+    return next(s['id'] for s in sessions if s['first_id'] <= i < s['first_id'] + s['vertices'])
+cross = sum(1 for a, b, _ in edges if session_of(a) != session_of(b))
+print(json.dumps({'vertices': len(vertices), 'edges': len(edges), 'cross': cross,
+                  'sessions': sessions}))
+)";
+
+// Runs the Python reader on `file`; its JSON output, or null when it failed.
+json ReadG2oInPython(const std::filesystem::path& dir, const std::filesystem::path& file) {
+  const auto script = dir / "read_g2o.py";
+  std::ofstream(script) << kPythonG2oReader;
+  const std::string command = "python3 " + script.string() + " " + file.string();
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return nullptr;
+  std::string out;
+  char buffer[4096];
+  while (size_t n = fread(buffer, 1, sizeof(buffer), pipe)) out.append(buffer, n);
+  if (pclose(pipe) != 0) return nullptr;
+  return json::parse(out);
+}
+
+// The number of pose lines `export poses` writes for a session (after its header line).
+size_t ExportedPoses(const CommandResult& exported, const std::string& file) {
+  EXPECT_EQ(exported.exit_code, 0) << exported.err;
+  std::ifstream in(file);
+  std::string line;
+  size_t rows = 0;
+  while (std::getline(in, line)) rows += !line.empty() && line[0] != '#';
+  return rows;
+}
+
+TEST_F(CliToolsTest, ExportGraphWritesG2oThatAnotherReaderLoadsWithTheReportedCounts) {
+  CommandResult empty = Cli({"export", "graph", (dir_.path() / "empty.g2o").string()});
+  EXPECT_EQ(empty.exit_code, 1);
+  EXPECT_THAT(empty.err, HasSubstr("the map is empty"));
+
+  int64_t merged_edges = 0;  // inter-session edges the merges report
+  for (const char* name : {"first", "second"}) {
+    CommandResult up = Cli({"upload", Bundle(name), "--wait", "--json"});
+    ASSERT_EQ(up.exit_code, 0) << up.err;
+    merged_edges += json::parse(up.out)["inter_session_edges"].get<int64_t>();
+  }
+  ASSERT_GT(merged_edges, 0) << "the second walk of the same room should link to the first";
+
+  const auto file = dir_.path() / "map.g2o";
+  CommandResult exported = Cli({"export", "graph", file.string()});
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_FALSE(std::filesystem::exists(file.string() + ".partial"));
+  const json read = ReadG2oInPython(dir_.path(), file);
+  ASSERT_FALSE(read.is_null()) << "python3 could not read " << file;
+
+  CommandResult list = Cli({"sessions", "list", "--json"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  int64_t vertices = 0, session_edges = 0;
+  const json listed = json::parse(list.out);
+  for (const json& s : listed["sessions"]) {
+    vertices += s["vertex_count"].get<int64_t>();
+    session_edges += s["edge_count"].get<int64_t>();
+  }
+  EXPECT_EQ(read["vertices"], vertices);
+  EXPECT_EQ(read["edges"], session_edges + merged_edges);
+  EXPECT_EQ(read["cross"], merged_edges);
+  ASSERT_EQ(read["sessions"].size(), 2u);
+  int64_t poses = 0;
+  for (const json& s : read["sessions"]) {
+    const std::string tum = (dir_.path() / "poses.txt").string();
+    poses += ExportedPoses(Cli({"export", "poses", "--session", s["id"], tum}), tum);
+  }
+  EXPECT_EQ(poses, vertices);
+  EXPECT_THAT(exported.out, HasSubstr(std::to_string(vertices) + " vertices"));
 }
 
 }  // namespace
