@@ -72,6 +72,11 @@ struct EdgeConsistencyOptions {
 struct MergeOptions {
   FeatureOptions features;  // used when the session's feature blobs are still missing
   int top_k = 5;            // BoW candidates registered per keyframe
+  // A keyframe's candidates are registered in BoW score order; once one is accepted with at
+  // least this many inliers the rest are not tried (0: register all top_k, keep the most
+  // inliers). Most of a merge is SIFT matching, and on a well-covered map the first candidate
+  // is usually good: at 60 a 10-walk exo map took half the registrations, same ATE.
+  int enough_inliers = 60;
   float min_bow_score = 0;  // candidates scoring below are not registered
   registration::RegistrationOptions registration;
   // Registration covariances are over-confident (depth treated as exact): the covariance is

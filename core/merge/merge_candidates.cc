@@ -35,43 +35,53 @@ Matrix6d InflatedInformation(const Matrix6d& covariance, const MergeOptions& opt
   return 0.5 * (information + information.transpose());
 }
 
+namespace {
+
+void Count(const registration::RegistrationResult& attempt, RegistrationTally* tally) {
+  ++tally->attempted;
+  if (attempt.ok()) {
+    ++tally->accepted;
+  } else {
+    ++tally->failures[registration::RegistrationFailureName(attempt.failure)];
+  }
+}
+
+}  // namespace
+
 StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
     SessionStore& store, const SessionHeader& query, int64_t query_vertex,
     const std::vector<CandidateRef>& candidates, const MergeOptions& options,
     RegistrationTally* tally) {
-  std::vector<RegistrationKeyframe> loaded;
-  loaded.reserve(candidates.size());
+  const PinholeCamera query_camera = PinholeCamera::FromCalibration(query.camera);
+  std::optional<registration::ImageFeatures> query_features;  // loaded with the first candidate
+  std::optional<RegistrationKeyframe> winner;
+  registration::RegistrationResult best;
   for (const CandidateRef& ref : candidates) {
-    RegistrationKeyframe c;
-    auto ok = LoadRegistrationKeyframe(store, ref.header->id, ref.vertex_id, ref.header->camera, &c);
-    if (!ok.ok()) return ok.status();
-    if (*ok) loaded.push_back(std::move(c));
-  }
-  tally->candidates += static_cast<int>(loaded.size());
-  if (loaded.empty()) return std::optional<InterSessionEdge>();
-  auto query_features = LoadSiftFeatures(store, query.id, query_vertex);
-  if (!query_features.ok()) return query_features.status();
-  std::vector<registration::CandidateView> views;
-  for (size_t c = 0; c < loaded.size(); ++c) {
-    views.push_back(
-        {static_cast<int64_t>(c), &loaded[c].features, &loaded[c].depth, loaded[c].camera});
-  }
-  const registration::CandidateSelection selection = registration::SelectBestCandidate(
-      *query_features, PinholeCamera::FromCalibration(query.camera), views, options.registration);
-  for (const registration::RegistrationResult& attempt : selection.attempts) {
-    ++tally->attempted;
-    if (attempt.ok()) {
-      ++tally->accepted;
-    } else {
-      ++tally->failures[registration::RegistrationFailureName(attempt.failure)];
+    if (winner && options.enough_inliers > 0 && best.inliers >= options.enough_inliers) break;
+    RegistrationKeyframe candidate;
+    auto loaded = LoadRegistrationKeyframe(store, ref.header->id, ref.vertex_id,
+                                           ref.header->camera, &candidate);
+    if (!loaded.ok()) return loaded.status();
+    if (!*loaded) continue;
+    ++tally->candidates;
+    if (!query_features) {
+      auto features = LoadSiftFeatures(store, query.id, query_vertex);
+      if (!features.ok()) return features.status();
+      query_features = std::move(*features);
+    }
+    registration::RegistrationResult attempt =
+        registration::Register(*query_features, query_camera, candidate.features, candidate.depth,
+                               candidate.camera, options.registration);
+    Count(attempt, tally);
+    if (attempt.ok() && (!winner || attempt.inliers > best.inliers)) {
+      best = std::move(attempt);
+      winner = std::move(candidate);
     }
   }
-  if (!selection.found()) return std::optional<InterSessionEdge>();
-  const registration::RegistrationResult& best = selection.best();
-  const RegistrationKeyframe& winner = loaded[selection.best_index];
+  if (!winner) return std::optional<InterSessionEdge>();
   InterSessionEdge edge;
-  edge.from_session = winner.session_id;
-  edge.from_vertex = winner.vertex_id;
+  edge.from_session = winner->session_id;
+  edge.from_vertex = winner->vertex_id;
   edge.to_session = query.id;
   edge.to_vertex = query_vertex;
   edge.T_from_to = Pose::FromIsometry(best.T_base);

@@ -24,7 +24,7 @@ Matrix6d InflatedInformation(const Matrix6d& covariance, const MergeOptions& opt
 
 // Counts of one kind of registration (inter-session candidates or intra-session loops).
 struct RegistrationTally {
-  int candidates = 0;                  // candidates with both SIFT and depth blobs
+  int candidates = 0;                  // candidates loaded (both SIFT and depth blobs present)
   int attempted = 0;                   // candidate pairs registered
   int accepted = 0;                    // pairs that passed registration's checks
   std::map<std::string, int> failures;  // by RegistrationFailureName
@@ -36,9 +36,10 @@ struct CandidateRef {
   int64_t vertex_id = 0;
 };
 
-// Registers the query vertex against each candidate (SIFT + depth + PnP, blobs loaded for
-// this call only) and returns the accepted registration with most inliers as an edge
-// candidate -> query with inflated information, or nullopt when none was accepted.
+// Registers the query vertex against the candidates in their order (SIFT + depth + PnP, one
+// candidate's blobs loaded at a time) and returns the accepted registration with most inliers
+// as an edge candidate -> query with inflated information, or nullopt when none was accepted.
+// The search ends early once an accepted registration has options.enough_inliers (when > 0).
 // Candidates without SIFT or depth blobs are skipped; other storage errors are returned.
 StatusOr<std::optional<InterSessionEdge>> RegisterBestCandidate(
     SessionStore& store, const SessionHeader& query, int64_t query_vertex,
