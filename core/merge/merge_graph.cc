@@ -172,7 +172,9 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
 
   auto connectivity = FindConnectedSessions(n, SessionLinks(links), 0);
   if (!connectivity.ok()) return connectivity.status();
-  EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, /*whole_session=*/true, &graph));
+  // Only each part's first vertex fixes its gauge: the rest of the first session moves with
+  // the loop closures of later walks, so its own drift is corrected too.
+  EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, /*whole_session=*/false, &graph));
   EXOMAP_RETURN_IF_ERROR(HoldOldSessions(sessions, previous, options.active_sessions, &graph));
 
   GraphOutcome outcome;
@@ -183,14 +185,18 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
     return outcome;
   }
   outcome.result = *result;
-  std::vector<int> earlier(new_index);
-  for (int i = 0; i < new_index; ++i) earlier[i] = i;
-  const Status plausible = CheckDisplacement(*result, earlier, options.displacement);
+  std::vector<int> earlier(new_index), reanchored;
+  for (int i = 0; i < new_index; ++i) {
+    earlier[i] = i;
+    if (previous.disconnected.count(sessions[i])) reanchored.push_back(i);
+  }
+  const Status plausible =
+      CheckDisplacement(*result, earlier, options.displacement, reanchored);
   if (!plausible.ok()) {
     outcome.reason = "implausible merge: " + plausible.message();
     for (const SessionDisplacement& d : result->displacement) {  // name the sessions by id
-      if (d.session < new_index && (d.max_translation > options.displacement.max_translation ||
-                                    d.max_rotation > options.displacement.max_rotation)) {
+      const bool was_apart = previous.disconnected.count(sessions[d.session]) > 0;
+      if (d.session < new_index && !MovedPlausibly(d, options.displacement, was_apart)) {
         outcome.reason += "; session " + std::to_string(d.session) + " is " + sessions[d.session];
       }
     }

@@ -88,20 +88,44 @@ std::map<VertexKey, Pose> WarmStartPoses(const std::map<VertexKey, Pose>& previo
   return poses;
 }
 
+namespace {
+
+double TranslationLimit(const SessionDisplacement& d, const DisplacementLimits& limits) {
+  return limits.max_translation + limits.translation_per_metre * d.path_length;
+}
+
+double RotationLimit(const SessionDisplacement& d, const DisplacementLimits& limits) {
+  return limits.max_rotation + limits.rotation_per_metre * d.path_length;
+}
+
+}  // namespace
+
+bool MovedPlausibly(const SessionDisplacement& d, const DisplacementLimits& limits,
+                    bool reanchored) {
+  const double moved = reanchored ? d.max_deformation : d.max_translation;
+  const double turned = reanchored ? d.max_deformation_rotation : d.max_rotation;
+  return moved <= TranslationLimit(d, limits) && turned <= RotationLimit(d, limits);
+}
+
 Status CheckDisplacement(const PoseGraphResult& result, const std::vector<int>& sessions,
-                         const DisplacementLimits& limits) {
+                         const DisplacementLimits& limits, const std::vector<int>& reanchored) {
+  auto listed = [](const std::vector<int>& list, int s) {
+    return std::find(list.begin(), list.end(), s) != list.end();
+  };
   for (const SessionDisplacement& d : result.displacement) {
-    if (std::find(sessions.begin(), sessions.end(), d.session) == sessions.end()) continue;
-    if (d.max_translation <= limits.max_translation && d.max_rotation <= limits.max_rotation) {
-      continue;
-    }
-    char text[256];
+    if (!listed(sessions, d.session)) continue;
+    const bool rigid_free = listed(reanchored, d.session);
+    if (MovedPlausibly(d, limits, rigid_free)) continue;
+    char text[320];
     std::snprintf(text, sizeof(text),
-                  "the merge moved earlier session %d implausibly: up to %.3f m (vertex %lld) "
-                  "and %.1f deg, limits %.3f m and %.1f deg",
-                  d.session, d.max_translation, static_cast<long long>(d.worst_vertex),
-                  d.max_rotation * 180.0 / M_PI, limits.max_translation,
-                  limits.max_rotation * 180.0 / M_PI);
+                  "the merge moved earlier session %d implausibly: %s up to %.3f m (vertex %lld) "
+                  "and %.1f deg, limits %.3f m and %.1f deg for its %.1f m walk",
+                  d.session, rigid_free ? "bent it" : "moved it",
+                  rigid_free ? d.max_deformation : d.max_translation,
+                  static_cast<long long>(rigid_free ? d.worst_deformed_vertex : d.worst_vertex),
+                  (rigid_free ? d.max_deformation_rotation : d.max_rotation) * 180.0 / M_PI,
+                  TranslationLimit(d, limits), RotationLimit(d, limits) * 180.0 / M_PI,
+                  d.path_length);
     return FailedPrecondition(text);
   }
   return Status::Ok();

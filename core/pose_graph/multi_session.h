@@ -52,13 +52,26 @@ std::map<VertexKey, Pose> WarmStartPoses(const std::map<VertexKey, Pose>& previo
 
 // Largest plausible movement of an already merged session's vertices in one merge.
 struct DisplacementLimits {
-  double max_translation = 0.5;  // metres
+  double max_translation = 0.5;  // metres, for any session
   double max_rotation = 0.1;     // radians (~5.7 degrees)
+  // Correcting odometry drift moves a walk more the longer it is: per metre of a session's
+  // path the limits grow by these (2 % of the distance walked, ~0.3 degrees per metre).
+  double translation_per_metre = 0.02;
+  double rotation_per_metre = 0.005;
 };
 
-// Ok when every listed session moved within the limits; otherwise kFailedPrecondition
-// naming the session, its worst vertex and how far it moved.
+// True when the session's move is plausible: its largest vertex move (or, for a session
+// `reanchored` from a part not linked to the map before, what is left of it after the best
+// rigid motion) within the limits grown by its path length. A rigid re-anchoring of a whole
+// part is plausible at any size; a session bent or torn by wrong edges is not.
+bool MovedPlausibly(const SessionDisplacement& d, const DisplacementLimits& limits,
+                    bool reanchored);
+
+// Ok when every listed session moved plausibly (MovedPlausibly, `reanchored` naming the
+// sessions of parts not linked to the map before); otherwise kFailedPrecondition naming the
+// session, its worst vertex, how far it moved and the limits that applied.
 Status CheckDisplacement(const PoseGraphResult& result, const std::vector<int>& sessions,
-                         const DisplacementLimits& limits = {});
+                         const DisplacementLimits& limits = {},
+                         const std::vector<int>& reanchored = {});
 
 }  // namespace exomap::core

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <exception>
@@ -20,6 +21,49 @@ std::string KeyName(const VertexKey& key) {
 
 bool IsFinitePose(const Pose& pose) {
   return pose.translation.allFinite() && pose.rotation.coeffs().allFinite();
+}
+
+// One vertex before and after an optimisation.
+struct VertexMove {
+  int64_t id = 0;
+  Pose before, after;
+};
+
+// How a session's vertices (in id order) moved: the largest move, the path length before,
+// and the largest move left after the best rigid fit of before -> after positions.
+SessionDisplacement DisplacementOf(int session, const std::vector<VertexMove>& moves) {
+  SessionDisplacement d;
+  d.session = session;
+  const int n = static_cast<int>(moves.size());
+  Eigen::Matrix3Xd from(3, n), to(3, n);
+  for (int i = 0; i < n; ++i) {
+    const VertexMove& m = moves[i];
+    from.col(i) = m.before.translation;
+    to.col(i) = m.after.translation;
+    const double moved = (to.col(i) - from.col(i)).norm();
+    if (i == 0 || moved > d.max_translation) {
+      d.max_translation = moved;
+      d.worst_vertex = m.id;
+    }
+    d.max_rotation = std::max(d.max_rotation, m.after.rotation.angularDistance(m.before.rotation));
+    if (i > 0) d.path_length += (from.col(i) - from.col(i - 1)).norm();
+  }
+  if (n < 3) return d;
+  const Eigen::Matrix4d fit = Eigen::umeyama(from, to, /*with_scaling=*/false);
+  if (!fit.allFinite()) return d;
+  const Eigen::Matrix3d R = fit.topLeftCorner<3, 3>();
+  const Eigen::Quaterniond q_fit(R);
+  for (int i = 0; i < n; ++i) {
+    const double left = (to.col(i) - (R * from.col(i) + fit.topRightCorner<3, 1>())).norm();
+    if (i == 0 || left > d.max_deformation) {
+      d.max_deformation = left;
+      d.worst_deformed_vertex = moves[i].id;
+    }
+    d.max_deformation_rotation =
+        std::max(d.max_deformation_rotation,
+                 moves[i].after.rotation.angularDistance(q_fit * moves[i].before.rotation));
+  }
+  return d;
 }
 
 // Smallest-root union-find over dense indices.
@@ -237,26 +281,16 @@ std::vector<VertexKey> PoseGraph::FindGaugeFreeParts() const {
 }
 
 std::vector<SessionDisplacement> PoseGraph::Displacements(const std::vector<Node>& before) const {
-  std::map<int, SessionDisplacement> by_session;
-  std::map<int, bool> by_session_first;
-  for (const Node& node : nodes_) by_session_first[node.key.session] = true;
-  for (size_t i = 0; i < nodes_.size(); ++i) {
-    const Node& now = nodes_[i];
-    SessionDisplacement& d = by_session[now.key.session];
-    d.session = now.key.session;
-    const Eigen::Vector3d dt =
-        Eigen::Map<const Eigen::Vector3d>(now.t) - Eigen::Map<const Eigen::Vector3d>(before[i].t);
-    const double angle = Eigen::Map<const Eigen::Quaterniond>(now.q).angularDistance(
-        Eigen::Map<const Eigen::Quaterniond>(before[i].q));
-    if (dt.norm() > d.max_translation || by_session_first[now.key.session]) {
-      d.worst_vertex = now.key.id;
-      d.max_translation = dt.norm();
-    }
-    by_session_first[now.key.session] = false;
-    d.max_rotation = std::max(d.max_rotation, angle);
-  }
+  std::map<int, std::vector<size_t>> by_session;  // node indices, in ascending vertex id
+  for (const auto& [key, i] : index_) by_session[key.session].push_back(i);
   std::vector<SessionDisplacement> result;
-  for (const auto& [session, d] : by_session) result.push_back(d);
+  for (const auto& [session, nodes] : by_session) {
+    std::vector<VertexMove> moves;
+    for (size_t i : nodes) {
+      moves.push_back({nodes_[i].key.id, PoseOf(before[i]), PoseOf(nodes_[i])});
+    }
+    result.push_back(DisplacementOf(session, moves));
+  }
   return result;
 }
 
@@ -334,7 +368,10 @@ StatusOr<PoseGraphResult> PoseGraph::Optimize(const PoseGraphOptions& options) {
 StatusOr<Pose> PoseGraph::GetPose(const VertexKey& key) const {
   auto it = index_.find(key);
   if (it == index_.end()) return NotFound(KeyName(key) + " is unknown");
-  const Node& node = nodes_[it->second];
+  return PoseOf(nodes_[it->second]);
+}
+
+Pose PoseGraph::PoseOf(const Node& node) {
   Pose pose;
   pose.translation = Eigen::Map<const Eigen::Vector3d>(node.t);
   pose.rotation = Eigen::Map<const Eigen::Quaterniond>(node.q);

@@ -45,6 +45,13 @@ struct SessionDisplacement {
   double max_translation = 0;  // metres, largest over the session's vertices
   double max_rotation = 0;     // radians, largest over the session's vertices
   int64_t worst_vertex = 0;    // id of the vertex with the largest translation
+  double path_length = 0;      // metres along the vertices in id order, before the call
+  // What is left of the move once the best rigid motion of the whole session is taken out
+  // (least squares over the vertex positions, Eigen::umeyama): a rigid re-anchoring leaves
+  // 0 here, a bent or torn session does not. 0 for sessions of fewer than 3 vertices.
+  double max_deformation = 0;           // metres
+  double max_deformation_rotation = 0;  // radians
+  int64_t worst_deformed_vertex = 0;
 };
 
 // What one Optimize call did.
@@ -135,6 +142,7 @@ class PoseGraph {
   std::vector<VertexKey> FindGaugeFreeParts() const;
   std::vector<bool> HeldFixed() const;
   std::vector<SessionDisplacement> Displacements(const std::vector<Node>& before) const;
+  static Pose PoseOf(const Node& node);
 
   std::vector<Node> nodes_;
   std::map<VertexKey, int> index_;

@@ -188,11 +188,14 @@ TEST_F(MergeTest, OverlappingSessionMergesAndMatchesGroundTruth) {
   EXPECT_LT(ate, 0.06);
   EXPECT_LT(ate, raw);
   EXPECT_LT(ate, ate1 + 0.03);  // as consistent with the truth as the map it joined
-  // Session 1 is the map frame and stays fixed.
-  for (const Vertex& v : s1_->session.header.vertices) {
-    EXPECT_EQ(r.state.poses.at({s1_->session.header.id, v.id}),
-              state1_->poses.at({s1_->session.header.id, v.id}));
-  }
+  // The map frame's origin, session 1's first vertex, stays where it was; the rest of
+  // session 1 may be corrected by the new walk, but must not get worse.
+  const std::string& id1 = s1_->session.header.id;
+  const int64_t origin = s1_->session.header.vertices.front().id;
+  EXPECT_EQ(r.state.poses.at({id1, origin}), state1_->poses.at({id1, origin}));
+  const double ate1_before = Ate(*state1_, s1_->session.header, truth1);
+  std::printf("session 1 ATE: %.3f m before the merge, %.3f m after\n", ate1_before, ate1);
+  EXPECT_LT(ate1, ate1_before + 0.005);
 }
 
 TEST_F(MergeTest, SessionOfAnotherWorldEndsDisconnectedWithAReason) {

@@ -109,7 +109,7 @@ TEST(MultiSessionTest, RejectsMergeThatMovesEarlierSessionImplausibly) {
   ASSERT_TRUE(graph.AddEdge({0, 4}, {1, 4}, Pose(), info, EdgeKind::kInterSession).ok());
   ASSERT_TRUE(graph.AddEdge({0, 60}, {1, 60}, Pose(), info, EdgeKind::kInterSession).ok());
   Pose wrong;
-  wrong.translation = {3, 0, 0};
+  wrong.translation = {6, 0, 0};  // far beyond a drift correction of the 78 m walk
   for (int64_t k : {10, 50, 90}) {
     ASSERT_TRUE(graph.AddEdge({1, k}, {2, k}, Pose(), info, EdgeKind::kInterSession).ok());
     ASSERT_TRUE(graph.AddEdge({0, k}, {2, k}, wrong, info, EdgeKind::kInterSession).ok());
@@ -124,6 +124,69 @@ TEST(MultiSessionTest, RejectsMergeThatMovesEarlierSessionImplausibly) {
   EXPECT_NE(check.message().find("session 1"), std::string::npos) << check.message();
   // The same merge is fine for session 0 alone (it is constant).
   EXPECT_TRUE(CheckDisplacement(*result, {0}).ok());
+}
+
+// Session 1 is the walk placed 1.5 m and 20 degrees off; edges to the constant session 0 say
+// it lies exactly on it, so the optimisation moves the whole session back rigidly.
+StatusOr<PoseGraphResult> MoveASessionRigidly(int laps) {
+  SyntheticOptions o;
+  o.laps = laps;
+  const SyntheticGraph walk = MakeRectangleWalk(o);
+  PoseGraph graph;
+  Pose off;
+  off.translation = {1.5, 0, 0};
+  off.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.35, Eigen::Vector3d::UnitZ()));
+  std::vector<Vertex> shifted = walk.vertices;
+  for (Vertex& v : shifted) v.T_m_b = Compose(off, v.T_m_b);
+  EXOMAP_RETURN_IF_ERROR(graph.AddSession(0, walk.vertices));
+  EXOMAP_RETURN_IF_ERROR(graph.AddSessionEdges(0, walk.edges));
+  EXOMAP_RETURN_IF_ERROR(graph.AddSession(1, shifted));
+  EXOMAP_RETURN_IF_ERROR(graph.AddSessionEdges(1, walk.edges));
+  for (size_t k = 0; k < walk.vertices.size(); k += 10) {
+    const int64_t id = walk.vertices[k].id;
+    EXOMAP_RETURN_IF_ERROR(graph.AddEdge({0, id}, {1, id}, Pose(), testing::Information(0.02, 0.005),
+                                         EdgeKind::kInterSession));
+  }
+  EXOMAP_RETURN_IF_ERROR(graph.SetSessionConstant(0));
+  return graph.Optimize({});
+}
+
+TEST(MultiSessionTest, ARigidReanchoringIsPlausibleAtAnySize) {
+  StatusOr<PoseGraphResult> result = MoveASessionRigidly(1);
+  ASSERT_TRUE(result.ok()) << result.status().ToString();
+  const SessionDisplacement& d = result->displacement.at(1);
+  EXPECT_GT(d.max_translation, 1.5);
+  EXPECT_LT(d.max_deformation, 0.05) << "a rigid move leaves no deformation";
+  EXPECT_LT(d.max_deformation_rotation, 0.01);
+  EXPECT_NEAR(d.path_length, 26.0, 1.5);  // one lap of the 8 x 5 m rectangle
+  // Judged as a map session it moved too far; as a part joining the map it is fine.
+  const Status as_map_session = CheckDisplacement(*result, {1});
+  EXPECT_EQ(as_map_session.code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(as_map_session.message().find(" m walk"), std::string::npos)
+      << "the message names the walk's length: " << as_map_session.message();
+  EXPECT_TRUE(CheckDisplacement(*result, {1}, {}, /*reanchored=*/{1}).ok());
+}
+
+TEST(MultiSessionTest, TheLimitsGrowWithTheWalk) {
+  SessionDisplacement d;
+  d.max_translation = 0.8;
+  d.max_rotation = 0.05;
+  d.path_length = 5;  // 0.5 + 0.02 * 5 = 0.6 m allowed
+  EXPECT_FALSE(MovedPlausibly(d, {}, false));
+  d.path_length = 40;  // 0.5 + 0.02 * 40 = 1.3 m allowed
+  EXPECT_TRUE(MovedPlausibly(d, {}, false));
+  d.max_rotation = 0.5;  // 0.1 + 0.005 * 40 = 0.3 rad allowed
+  EXPECT_FALSE(MovedPlausibly(d, {}, false));
+}
+
+TEST(MultiSessionTest, ABentSessionIsImplausibleEvenWhenReanchored) {
+  SessionDisplacement d;
+  d.max_translation = 5.0;  // rigidly far away: fine for a re-anchored part
+  d.path_length = 20;
+  d.max_deformation = 0.3;
+  EXPECT_TRUE(MovedPlausibly(d, {}, true));
+  d.max_deformation = 1.2;  // bent beyond 0.5 + 0.02 * 20 = 0.9 m
+  EXPECT_FALSE(MovedPlausibly(d, {}, true));
 }
 
 }  // namespace
