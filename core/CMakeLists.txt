@@ -1,6 +1,7 @@
 # exomap_core: the algorithms on plain data. Never gRPC, protobuf or SQLite.
 add_library(exomap_core STATIC
   common/file_bytes.cc
+  common/host_port.cc
   common/parallel.cc
   common/status.cc
   store/cloud_blob.cc

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/common/host_port.h"
+
 namespace exomap::server {
 namespace {
 
@@ -148,11 +150,7 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
 }
 
 core::Status CheckListenAddress(const std::string& what, const std::string& listen) {
-  const size_t colon = listen.rfind(':');
-  const std::string port = colon == std::string::npos ? "" : listen.substr(colon + 1);
-  const bool number = !port.empty() && port.size() <= 5 &&
-                      port.find_first_not_of("0123456789") == std::string::npos;
-  if (colon == 0 || !number || std::stoi(port) > 65535) {  // stoi: at most 5 digits
+  if (!core::PortOf(listen)) {
     return core::InvalidArgument(what + " must be HOST:PORT with a port 1-65535 (or 0 to pick a "
                                  "free one), e.g. 127.0.0.1:50051; got '" + listen + "'");
   }

@@ -4,9 +4,11 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "client/connection.h"
+#include "core/common/host_port.h"
 
 namespace exomap::client {
 
@@ -48,11 +50,8 @@ inline core::Status CheckServerAddress(const std::string& address) {
   if (address.rfind("unix", 0) == 0 || address.find(":/") != std::string::npos) {
     return core::Status::Ok();
   }
-  const size_t colon = address.rfind(':');
-  const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
-  const bool digits = !port.empty() && port.size() <= 5 &&
-                      port.find_first_not_of("0123456789") == std::string::npos;
-  if (colon == 0 || !digits || std::stoi(port) < 1 || std::stoi(port) > 65535) {
+  const std::optional<int> port = core::PortOf(address);
+  if (!port || *port < 1) {
     return core::InvalidArgument("--server takes HOST:PORT with a port 1-65535, e.g. --server "
                                  "127.0.0.1:50051; got '" + address + "'");
   }
