@@ -1,12 +1,14 @@
 #include "import/session_builder.h"
 
 #include <Eigen/Cholesky>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <tuple>
 
+#include "core/common/uuid.h"
 #include "core/session/session_validation.h"
 #include "import/keyframe_selection.h"
 #include "import/labels.h"
@@ -110,16 +112,9 @@ std::string UuidFromText(const std::string& text) {
     h1 = (h1 ^ c) * 1099511628211ull;
     h2 = (h2 ^ c) * 0x100000001b3ull + (h2 >> 29);
   }
-  uint8_t b[16];
+  std::array<uint8_t, 16> b;
   for (int i = 0; i < 8; ++i) b[i] = uint8_t(h1 >> (8 * i)), b[8 + i] = uint8_t(h2 >> (8 * i));
-  b[6] = (b[6] & 0x0f) | 0x40;
-  b[8] = (b[8] & 0x3f) | 0x80;
-  char out[40];
-  std::snprintf(out, sizeof(out),
-                "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
-                b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14],
-                b[15]);
-  return out;
+  return core::UuidFromBytes(b);
 }
 
 SessionBuilder::SessionBuilder(const ImportOptions& options, const core::CameraCalibration& camera,

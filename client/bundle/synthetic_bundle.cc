@@ -3,6 +3,7 @@
 #include "client/bundle/synthetic_bundle.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -10,6 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
+
+#include "core/common/uuid.h"
 
 namespace exomap::client {
 namespace {
@@ -153,16 +156,9 @@ Eigen::Isometry3d TruePose(int i) {
 
 std::string UuidFromSeed(uint32_t seed) {
   std::mt19937 rng(seed ^ 0x5eed1d5u);
-  uint8_t b[16];
+  std::array<uint8_t, 16> b;
   for (uint8_t& x : b) x = static_cast<uint8_t>(rng() >> 24);
-  b[6] = (b[6] & 0x0f) | 0x40;  // version 4
-  b[8] = (b[8] & 0x3f) | 0x80;  // RFC 4122 variant
-  char out[40];
-  std::snprintf(out, sizeof(out),
-                "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
-                b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14],
-                b[15]);
-  return out;
+  return core::UuidFromBytes(b);
 }
 
 core::CameraCalibration MakeCamera(int width, int height) {

@@ -3,6 +3,7 @@
 // errors exit with 2 (client/cli/cli_errors.h).
 
 #include <CLI/CLI.hpp>
+#include <array>
 
 #include <cstdlib>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "client/cli/localize_command.h"
 #include "client/cli/merge_progress.h"
 #include "client/cli/navigation_commands.h"
+#include "core/common/uuid.h"
 #include "client/cli/session_output.h"
 #include "client/cli/version_commands.h"
 #include "client/exomap_client.h"
@@ -139,16 +141,9 @@ int Health(const Options& o) {
 std::string RandomUuid() {
   std::random_device device;
   std::uniform_int_distribution<int> byte(0, 255);
-  uint8_t b[16];
+  std::array<uint8_t, 16> b;
   for (uint8_t& x : b) x = static_cast<uint8_t>(byte(device));
-  b[6] = (b[6] & 0x0f) | 0x40;  // version 4
-  b[8] = (b[8] & 0x3f) | 0x80;  // RFC 4122 variant
-  char out[40];
-  std::snprintf(out, sizeof(out),
-                "%02x%02x%02x%02x-%02x%02x-%02x%02x-%02x%02x-%02x%02x%02x%02x%02x%02x", b[0], b[1],
-                b[2], b[3], b[4], b[5], b[6], b[7], b[8], b[9], b[10], b[11], b[12], b[13], b[14],
-                b[15]);
-  return out;
+  return core::UuidFromBytes(b);
 }
 
 // Without --seed every run writes a session of its own (a random id), so that two generated

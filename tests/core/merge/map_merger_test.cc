@@ -396,6 +396,26 @@ TEST_F(MergeTest, WorkersDoNotChangeTheMerge) {
   EXPECT_GT(a->diagnostics.edges_added, 0);
 }
 
+TEST_F(MergeTest, StoppingAtEnoughInliersRegistersLessAndStillLinks) {
+  MapMerger merger;  // holds session 1 only, so session 2 can be merged again
+  ASSERT_TRUE(merger.Rebuild(store(), *state1_, *vocabulary_).ok());
+  MergeOptions every, early;
+  every.enough_inliers = 0;  // register all top_k candidates of each keyframe
+  auto a = merger.Merge(store(), *state1_, s2_->session.header.id, every);
+  auto b = merger.Merge(store(), *state1_, s2_->session.header.id, early);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_TRUE(a->accepted && b->accepted) << a->reason << " / " << b->reason;
+  EXPECT_LT(b->diagnostics.registrations_attempted, a->diagnostics.registrations_attempted);
+  EXPECT_EQ(a->diagnostics.candidates_queried, b->diagnostics.candidates_queried);
+  // A keyframe with an accepted candidate still gets an edge (which one may differ, and the
+  // consistency filter may then keep a few more or fewer).
+  EXPECT_GE(b->diagnostics.edges_added * 10, a->diagnostics.edges_added * 9);
+  EXPECT_GE(b->diagnostics.edges_added, 3);
+  const auto truth = testing::TruePositionsIn(*s1_, *s2_);
+  const SessionHeader& h = s2_->session.header;
+  EXPECT_LT(Ate(b->state, h, truth), Ate(a->state, h, truth) + 0.01);
+}
+
 TEST_F(MergeTest, MergeRefusesAStateTheIndexDoesNotHold) {
   ASSERT_TRUE(result2_->accepted);
   auto r = merger_->Merge(store(), *state1_, s2_->session.header.id);
