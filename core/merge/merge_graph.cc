@@ -172,9 +172,12 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
 
   auto connectivity = FindConnectedSessions(n, SessionLinks(links), 0);
   if (!connectivity.ok()) return connectivity.status();
-  // Only each part's first vertex fixes its gauge: the rest of the first session moves with
-  // the loop closures of later walks, so its own drift is corrected too.
-  EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, /*whole_session=*/false, &graph));
+  // Each part's first session is held whole. Fixing only its first vertex (so that later
+  // walks correct the first walk's drift too) helped alone (planning demo ATE 0.048 ->
+  // 0.037 m, ten exo walks 0.160 -> 0.149 m) but together with registration stopping at
+  // enough_inliers it bent the demo's first walk (0.106 m): kept whole until the edges'
+  // covariances are calibrated.
+  EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, /*whole_session=*/true, &graph));
   EXOMAP_RETURN_IF_ERROR(HoldOldSessions(sessions, previous, options.active_sessions, &graph));
 
   GraphOutcome outcome;
