@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the whole test suite (unit and integration).
-# Tests that need the real data beside the checkout (shared/data) skip with a message naming
-# the missing path when it is absent; they carry the ctest label `data` (tests/CMakeLists.txt,
-# DATA_TESTS). When the data folder is there, a `data` test that skipped anyway fails the run:
+# Tests that need real recorded data skip with a message naming the missing path when it is
+# absent; they carry the ctest label `data` (tests/CMakeLists.txt, DATA_TESTS, which also
+# writes where they look into BUILD/tests/data_dir.txt). When the data folder is there, a `data` test that skipped anyway fails the run:
 # a silent skip would hide exactly the regression it is there to catch.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +21,7 @@ else
   fixture_bags=missing
 fi
 BUILD_DIR=${EXOMAP_BUILD_DIR:-build}
-DATA_DIR=../shared/data  # beside the checkout, where the tests look (EXOMAP_SOURCE_DIR/..)
+DATA_DIR=$(cat "$BUILD_DIR/tests/data_dir.txt")  # where the data tests look
 junit="$(cd "$BUILD_DIR" && pwd)/ctest-junit.xml"
 rm -f "$junit"
 status=0

@@ -7,9 +7,14 @@ include(GoogleTest)
 # Tests find the source tree (and ../shared/data beside it) through EXOMAP_SOURCE_DIR.
 # DATA_TESTS: gtest filter patterns (Suite.Name, * as wildcard) of the tests that need that
 # real data; they get the ctest label `data`, skip naming the missing path when it is
-# absent, and deploy/test.sh fails when one skips while ../shared/data exists.
+# absent, and deploy/test.sh fails when one skips while that data exists.
 # FIXTURE_BAG_TESTS: tests that also need the ROS 2 bags tests/import/fixtures generates
 # from it (node and its npm packages): labels `data` and `fixture_bags`.
+# Where the data tests look for the real data, written for deploy/test.sh so that only the
+# tests know the path.
+set(EXOMAP_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data")
+file(WRITE "${CMAKE_BINARY_DIR}/tests/data_dir.txt" "${EXOMAP_TEST_DATA_DIR}\n")
+
 function(exomap_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;DATA_TESTS;FIXTURE_BAG_TESTS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
