@@ -1,8 +1,8 @@
 // ExomapClient's map-version and export calls (AdminService versions, MapService exports).
 
-#include <fstream>
 
 #include "client/exomap_client.h"
+#include "core/common/file_bytes.h"
 #include "server/convert/session_convert.h"
 
 namespace exomap::client {
@@ -96,31 +96,18 @@ core::StatusOr<ExportedMap> ExomapClient::ExportMap(MapExportFormat format,
   request.set_format(format == MapExportFormat::kOctomapBt ? v1::EXPORT_FORMAT_OCTOMAP_BT
                                                            : v1::EXPORT_FORMAT_CLOUD_PLY);
   request.set_version(version);
-  const std::filesystem::path partial = file.string() + ".partial";
-  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-  if (!out) return core::InvalidArgument("cannot write " + partial.string());
-  auto reader = maps_->ExportMap(context.get(), request);
-  v1::MapChunk chunk;
   ExportedMap result;
-  while (reader->Read(&chunk)) {
-    result.version = chunk.version();
-    out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
-    result.bytes += static_cast<int64_t>(chunk.data().size());
-  }
-  grpc::Status status = reader->Finish();
-  out.close();
-  std::error_code ec;
-  if (!status.ok() || !out) {
-    std::filesystem::remove(partial, ec);
-    if (!status.ok()) return FromGrpcStatus(status);
-    return core::InvalidArgument("cannot write " + partial.string() + " (disk full?)");
-  }
-  std::filesystem::rename(partial, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(partial, ignored);  // no half-made file is left on any failure
-    return core::InvalidArgument("cannot write " + file.string() + ": " + ec.message());
-  }
+  core::Status written = core::WriteFileWhole(file, [&](std::ostream& out) {
+    auto reader = maps_->ExportMap(context.get(), request);
+    v1::MapChunk chunk;
+    while (reader->Read(&chunk)) {
+      result.version = chunk.version();
+      out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
+      result.bytes += static_cast<int64_t>(chunk.data().size());
+    }
+    return FromGrpcStatus(reader->Finish());
+  });
+  if (!written.ok()) return written;
   return result;
 }
 

@@ -3,7 +3,6 @@
 // comment line per session says which ids are its own (docs/api.md, "export graph").
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -11,6 +10,7 @@
 #include "client/cli/cli_errors.h"
 #include "client/cli/export_graph_command.h"
 #include "client/exomap_client.h"
+#include "core/common/file_bytes.h"
 #include "core/io/g2o.h"
 
 namespace exomap::client {
@@ -110,14 +110,11 @@ core::StatusOr<std::pair<std::vector<core::Vertex>, std::vector<core::Edge>>> To
   return std::make_pair(std::move(vertices), std::move(edges));
 }
 
-// Writes the file whole or not at all: FILE.partial, renamed when complete.
+// Writes the file whole or not at all (FILE.partial, renamed when complete).
 core::Status WriteGraphFile(const std::string& file, const std::vector<GraphSession>& graph,
                             const std::vector<core::Vertex>& vertices,
                             const std::vector<core::Edge>& edges) {
-  const std::string partial = file + ".partial";
-  {
-    std::ofstream out(partial, std::ios::trunc);
-    if (!out) return core::InvalidArgument("cannot write " + partial);
+  return core::WriteFileWhole(file, [&](std::ostream& out) {
     out << "# exomap map version " << graph.front().trajectory.map_version << ": "
         << graph.size() << " sessions, " << vertices.size() << " vertices, " << edges.size()
         << " edges\n";
@@ -127,20 +124,8 @@ core::Status WriteGraphFile(const std::string& file, const std::vector<GraphSess
           << "\n";
     }
     core::WriteG2o(out, vertices, edges);
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(partial, ignored);
-      return core::InvalidArgument("cannot write " + partial + " (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(partial, file, ec);
-  if (ec) {
-    std::filesystem::remove(partial, ec);
-    return core::InvalidArgument("cannot write " + file + ": " + ec.message());
-  }
-  return core::Status::Ok();
+    return core::Status::Ok();
+  });
 }
 
 int RunExportGraph(const ExportGraphArgs& args, const Connection& server) {
