@@ -7,9 +7,9 @@
 
 #include "client/bundle/bundle.h"
 #include "client/cli/cli_errors.h"
-#include "core/common/file_bytes.h"
 #include "client/exomap_client.h"
 #include "client/localization_client.h"
+#include "core/common/file_bytes.h"
 
 namespace exomap::client {
 namespace {
@@ -19,7 +19,6 @@ struct LocalizeArgs {
   std::vector<int64_t> vertices;
   bool json = false;
 };
-
 
 nlohmann::json PoseJson(const Eigen::Isometry3d& T) {
   const Eigen::Quaterniond q(T.rotation());
