@@ -2,6 +2,7 @@
 exomap_add_test(overhang_filter_test SOURCES overhang_filter_test.cc LIBS exomap_core)
 exomap_add_test(traversability_test SOURCES traversability_test.cc LIBS exomap_core)
 exomap_add_test(place_clusters_test SOURCES place_clusters_test.cc LIBS exomap_core)
+exomap_add_test(elevation_map_test SOURCES elevation_map_test.cc LIBS exomap_core)
 exomap_add_test(merged_elevation_test SOURCES merged_elevation_test.cc LIBS exomap_core)
 exomap_add_test(elevation_serialization_test SOURCES elevation_serialization_test.cc LIBS exomap_core)
 exomap_add_test(terrain_export_test SOURCES terrain_export_test.cc LIBS exomap_core)
