@@ -199,8 +199,15 @@ CREATE TABLE session_submaps (
 );
 )sql";
 
+// Migration 6: how many merges of a session in a row were cut off by exomapd stopping
+// without ending them (a crash, a kill): a session whose merge crashes the daemon is
+// rejected after a few restarts instead of crashing it at every start.
+constexpr const char* kMigration6 = R"sql(
+ALTER TABLE sessions ADD COLUMN interrupted_merges INTEGER NOT NULL DEFAULT 0;
+)sql";
+
 constexpr const char* kMigrations[] = {kMigration1, kMigration2, kMigration3, kMigration4,
-                                       kMigration5};
+                                       kMigration5, kMigration6};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kLatestSchemaVersion);
 
 int64_t NowMs() {

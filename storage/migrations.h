@@ -8,7 +8,7 @@
 namespace exomap::storage {
 
 // The newest schema this code knows.
-inline constexpr int kLatestSchemaVersion = 5;
+inline constexpr int kLatestSchemaVersion = 6;
 
 // Returns the schema version of `db` (0 for an empty database).
 core::StatusOr<int> SchemaVersion(Db* db);

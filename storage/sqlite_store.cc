@@ -179,6 +179,8 @@ class SqliteStoreImpl : public SqliteStore {
   }
   StoreStats stats() const override;
   void DropBlobCache() override { cache_.ErasePrefix(""); }
+  StatusOr<std::vector<InterruptedMerge>> RecoverInterruptedMerges(
+      int64_t max_interruptions) override;
   int schema_version() const override { return schema_version_; }
 
  private:
@@ -276,6 +278,13 @@ Status SqliteStoreImpl::DeleteSession(const std::string& id) {
     std::lock_guard<std::mutex> lock(write_mutex_);
     Transaction txn(&writer_);
     EXOMAP_RETURN_IF_ERROR(txn.status());
+    StatusOr<core::SessionSummary> summary = ReadSummary(&writer_, id);
+    if (!summary.ok()) return summary.status();
+    if (summary->state == core::SessionState::kMerging) {
+      return core::FailedPrecondition("session " + id +
+                                      " is being merged; delete it after the merge has ended "
+                                      "(exomap upload --wait or WatchSession shows when)");
+    }
     EXOMAP_RETURN_IF_ERROR(CheckSessionNotOnHeadLine(&writer_, id));
     StatusOr<int64_t> abandoned = DeleteVersionsHolding(&writer_, id);
     if (!abandoned.ok()) return abandoned.status();
@@ -293,12 +302,48 @@ Status SqliteStoreImpl::DeleteSession(const std::string& id) {
 Status SqliteStoreImpl::SetSessionState(const std::string& id, core::SessionState state,
                                         const std::string& reason) {
   std::lock_guard<std::mutex> lock(write_mutex_);
-  StatusOr<Stmt> stmt = writer_.Prepare("UPDATE sessions SET state = ?, reason = ? WHERE id = ?");
+  StatusOr<Stmt> stmt = writer_.Prepare(
+      "UPDATE sessions SET state = ?1, reason = ?2, interrupted_merges = CASE WHEN ?1 = "
+      "'merging' THEN interrupted_merges ELSE 0 END WHERE id = ?3");
   if (!stmt.ok()) return stmt.status();
   stmt->Bind(1, std::string_view(core::SessionStateName(state))).Bind(2, reason).Bind(3, id);
   EXOMAP_RETURN_IF_ERROR(stmt->Run());
   if (writer_.Changes() == 0) return core::NotFound("no session with id '" + id + "'");
   return Status::Ok();
+}
+
+StatusOr<std::vector<InterruptedMerge>> SqliteStoreImpl::RecoverInterruptedMerges(
+    int64_t max_interruptions) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  Transaction txn(&writer_);
+  EXOMAP_RETURN_IF_ERROR(txn.status());
+  StatusOr<Stmt> found = writer_.Prepare(
+      "UPDATE sessions SET interrupted_merges = interrupted_merges + 1 WHERE state = 'merging' "
+      "RETURNING id, name, interrupted_merges");
+  if (!found.ok()) return found.status();
+  std::vector<InterruptedMerge> sessions;
+  EXOMAP_RETURN_IF_ERROR(found->ForEachRow([&](const Stmt& row) {
+    InterruptedMerge s{row.Text(0), row.Text(1), row.Int(2)};
+    s.rejected = s.interruptions >= max_interruptions;
+    sessions.push_back(std::move(s));
+    return Status::Ok();
+  }));
+  StatusOr<Stmt> update = writer_.Prepare("UPDATE sessions SET state = ?, reason = ? WHERE id = ?");
+  if (!update.ok()) return update.status();
+  for (const InterruptedMerge& s : sessions) {
+    const std::string reason =
+        s.rejected ? "its merge was cut off " + std::to_string(s.interruptions) +
+                         " times in a row (exomapd crashed or was killed during it) and is not "
+                         "tried again; RemergeSession tries once more"
+                   : "";
+    update->Reset();
+    update->Bind(1, std::string_view(s.rejected ? "rejected" : "received"))
+        .Bind(2, reason)
+        .Bind(3, s.id);
+    EXOMAP_RETURN_IF_ERROR(update->Run());
+  }
+  EXOMAP_RETURN_IF_ERROR(txn.Commit());
+  return sessions;
 }
 
 StatusOr<std::shared_ptr<const std::string>> SqliteStoreImpl::GetBlob(const std::string& session_id,

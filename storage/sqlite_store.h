@@ -10,6 +10,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "core/common/status.h"
 #include "core/store/map_store.h"
@@ -31,6 +33,16 @@ struct StoreStats {
   int64_t db_pages_read = 0;  // database pages SQLite read from disk on all connections
 };
 
+// A session whose merge an earlier exomapd left unfinished (RecoverInterruptedMerges).
+struct InterruptedMerge {
+  std::string id;
+  std::string name;
+  int64_t interruptions = 0;  // its merges cut off in a row, the last one included
+  bool rejected = false;      // true: given up (now rejected); false: back to received
+};
+
+// DeleteSession refuses (kFailedPrecondition) a session in state merging, checked in the
+// delete's own transaction so that a merge starting meanwhile cannot lose its session.
 // DeleteSession refuses (kFailedPrecondition, naming the versions and the version to roll
 // back to) a session that a version on head's line holds. A session only abandoned versions
 // hold (rolled back) is deleted together with those versions; the map at head is unchanged.
@@ -45,6 +57,13 @@ class SqliteStore : public core::SessionStore, public core::MapStore {
   virtual int schema_version() const = 0;
   // Empties the blob cache (readers keep the bytes they hold); later reads fill it again.
   virtual void DropBlobCache() = 0;
+  // For every session left in state merging (its merge cut off by a crash or a kill; call
+  // before any merge runs), in one transaction: counts one more interrupted merge, and puts
+  // the session back to received, to be merged again, or, at `max_interruptions` in a row,
+  // makes it rejected with a reason saying so. SetSessionState to any state but merging
+  // clears the count (a merge that ended, a remerge, a merge stopped by a clean shutdown).
+  virtual core::StatusOr<std::vector<InterruptedMerge>> RecoverInterruptedMerges(
+      int64_t max_interruptions) = 0;
 };
 
 }  // namespace exomap::storage

@@ -391,6 +391,70 @@ TEST(SqliteStoreTest, StateChangesAreStoredAndUnknownIdsRefused) {
             StatusCode::kNotFound);
 }
 
+// The merging check is the delete's own (one transaction), not a caller's earlier read: a
+// session whose merge has started is never deleted under it.
+TEST(SqliteStoreTest, DeleteRefusesASessionBeingMerged) {
+  TempDir dir;
+  const auto db = dir.File("store.db");
+  auto store = OpenOrDie(db);
+  ASSERT_NE(store, nullptr);
+  const core::Session s = MakeSession(SessionId(1), 3, 100, 5, 1);
+  PutOrDie(store.get(), s);
+  ASSERT_TRUE(store->SetSessionState(s.header.id, core::SessionState::kMerging, "").ok());
+  core::Status refused = store->DeleteSession(s.header.id);
+  EXPECT_EQ(refused.code(), StatusCode::kFailedPrecondition) << refused.ToString();
+  EXPECT_NE(refused.message().find("is being merged"), std::string::npos) << refused.message();
+  EXPECT_EQ(RowsOf(db, "vertices", s.header.id), 3);
+  ASSERT_TRUE(store->SetSessionState(s.header.id, core::SessionState::kRejected, "x").ok());
+  EXPECT_TRUE(store->DeleteSession(s.header.id).ok());
+}
+
+// Sessions a killed daemon left merging go back to received, counted; at the limit they are
+// rejected with a reason; any other state change (a merge that ended) clears the count.
+TEST(SqliteStoreTest, InterruptedMergesAreRequeuedThenRejectedAtTheLimit) {
+  TempDir dir;
+  const auto db = dir.File("store.db");
+  auto store = OpenOrDie(db);
+  ASSERT_NE(store, nullptr);
+  const core::Session a = MakeSession(SessionId(1), 2, 10, 1, 1);
+  const core::Session b = MakeSession(SessionId(2), 2, 10, 1, 2);
+  PutOrDie(store.get(), a);
+  PutOrDie(store.get(), b);
+  const std::string& id = a.header.id;
+  auto state_of = [&](const std::string& session) {
+    return store->GetSessionSummary(session)->state;
+  };
+  for (int64_t start = 1; start <= 2; ++start) {
+    ASSERT_TRUE(store->SetSessionState(id, core::SessionState::kMerging, "").ok());
+    auto recovered = store->RecoverInterruptedMerges(3);
+    ASSERT_TRUE(recovered.ok()) << recovered.status().ToString();
+    ASSERT_EQ(recovered->size(), 1u);
+    EXPECT_EQ((*recovered)[0].id, id);
+    EXPECT_EQ((*recovered)[0].interruptions, start);
+    EXPECT_FALSE((*recovered)[0].rejected);
+    EXPECT_EQ(state_of(id), core::SessionState::kReceived);
+  }
+  EXPECT_EQ(state_of(b.header.id), core::SessionState::kReceived) << "b was never merging";
+  ASSERT_TRUE(store->SetSessionState(id, core::SessionState::kMerging, "").ok());
+  auto third = store->RecoverInterruptedMerges(3);
+  ASSERT_TRUE(third.ok());
+  ASSERT_EQ(third->size(), 1u);
+  EXPECT_TRUE((*third)[0].rejected);
+  auto summary = store->GetSessionSummary(id);
+  EXPECT_EQ(summary->state, core::SessionState::kRejected);
+  EXPECT_NE(summary->reason.find("cut off 3 times in a row"), std::string::npos)
+      << summary->reason;
+  EXPECT_TRUE(store->RecoverInterruptedMerges(3)->empty()) << "nothing is merging any more";
+
+  // A remerge (state received) starts the count afresh.
+  ASSERT_TRUE(store->SetSessionState(id, core::SessionState::kReceived, "").ok());
+  ASSERT_TRUE(store->SetSessionState(id, core::SessionState::kMerging, "").ok());
+  auto after_remerge = store->RecoverInterruptedMerges(3);
+  ASSERT_EQ(after_remerge->size(), 1u);
+  EXPECT_EQ((*after_remerge)[0].interruptions, 1);
+  EXPECT_EQ(RawQueryInt(db, "SELECT interrupted_merges FROM sessions WHERE id = '" + id + "'"), 1);
+}
+
 TEST(SqliteStoreTest, DerivedBlobsAreStoredReplacedAndCounted) {
   TempDir dir;
   auto store = OpenOrDie(dir.File("store.db"));
