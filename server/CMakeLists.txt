@@ -23,6 +23,8 @@ add_library(exomap_server STATIC
   handlers/version_handlers.cc
   handlers/map_export_handlers.cc
   client_text.cc
+  session_id.cc
+  store_lock.cc
   auth/roles.cc
   auth/token_table.cc
   auth/method_policy.cc

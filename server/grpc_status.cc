@@ -1,5 +1,7 @@
 #include "server/grpc_status.h"
 
+#include "server/client_text.h"
+
 namespace exomap::server {
 
 grpc::Status ToGrpcStatus(const core::Status& status) {
@@ -17,7 +19,7 @@ grpc::Status ToGrpcStatus(const core::Status& status) {
     case StatusCode::kUnavailable: code = grpc::StatusCode::UNAVAILABLE; break;
     case StatusCode::kInternal: code = grpc::StatusCode::INTERNAL; break;
   }
-  return grpc::Status(code, status.message());
+  return grpc::Status(code, BoundedMessage(status.message()));
 }
 
 }  // namespace exomap::server

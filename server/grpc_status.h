@@ -7,7 +7,9 @@
 
 namespace exomap::server {
 
-// Returns the gRPC status for a core status; the message is kept as is.
+// Returns the gRPC status for a core status. The message, which may embed what a client sent
+// (core's validation quotes ids and labels), is made safe by BoundedMessage: no control
+// bytes, at most 1 KiB.
 grpc::Status ToGrpcStatus(const core::Status& status);
 
 }  // namespace exomap::server

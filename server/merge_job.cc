@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 
+#include "server/client_text.h"
 #include "server/snapshot_loader.h"
 
 namespace exomap::server {
@@ -74,7 +75,7 @@ core::StatusOr<std::unique_ptr<MergeJob>> MergeJob::Create(
 
 void MergeJob::Reject(const std::string& session_id, const std::string& reason,
                       ProgressBoard& board) {
-  spdlog::warn("session {} rejected: {}", session_id, reason);
+  spdlog::warn("session {} rejected: {}", session_id, BoundedMessage(reason));
   core::Status stored = store_->SetSessionState(session_id, SessionState::kRejected, reason);
   if (!stored.ok())
     spdlog::error("cannot record rejection of {}: {}", session_id, stored.message());
@@ -83,6 +84,13 @@ void MergeJob::Reject(const std::string& session_id, const std::string& reason,
   done.reason = reason;
   done.done = true;
   board.Publish(done);
+}
+
+void MergeJob::LeaveForNextStart(const std::string& session_id) {
+  core::Status s = store_->SetSessionState(session_id, SessionState::kReceived, "");
+  if (!s.ok()) {
+    spdlog::error("merge of {} stopped, but it stays merging: {}", session_id, s.message());
+  }
 }
 
 void MergeJob::PublishHead(const std::string& kind, const std::string& session_id,
@@ -148,7 +156,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
     board.Publish(e);
   };
   std::optional<pipeline::MergeOutcome> outcome = pipeline_->Merge(session_id, publish, cancelled);
-  if (!outcome) return;  // cancelled: merged again at the next start
+  if (!outcome) return LeaveForNextStart(session_id);
   if (outcome->rejected) return Reject(session_id, *outcome->rejected, board);
 
   publish("commit", 0);

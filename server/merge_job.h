@@ -30,8 +30,8 @@ class MergeJob {
   // Merges one stored session and records the outcome in the store: a new map version and
   // state merged or disconnected, or state rejected with the reason (errors and exceptions
   // of the merge included). Sessions whose merge already ended are left alone. Returns
-  // early, leaving the session to be merged again at the next start, when `cancelled` is
-  // set between stages.
+  // early, the session back in state received to be merged at the next start, when
+  // `cancelled` is set between stages.
   void Run(const std::string& session_id, ProgressBoard& board, const std::atomic<bool>& cancelled);
 
   // Reloads the head from the store (after a rollback). Call on the merge worker
@@ -61,6 +61,10 @@ class MergeJob {
   // Run's body; exceptions escaping it reject the session.
   void RunMerge(const std::string& session_id, ProgressBoard& board,
                 const std::atomic<bool>& cancelled);
+  // A merge stopped by a shutdown: the session goes back to received, merged at the next
+  // start (a session left merging is one whose merge crashed exomapd; see
+  // SqliteStore::RecoverInterruptedMerges).
+  void LeaveForNextStart(const std::string& session_id);
   // Records a refused merge: state rejected with the reason, and a final progress event.
   void Reject(const std::string& session_id, const std::string& reason, ProgressBoard& board);
   // Commits an accepted outcome and makes it the head; false (after rejecting) on failure.

@@ -104,6 +104,11 @@ size_t MergeQueue::pending() const {
   return queue_.size() + (running_.empty() ? 0 : 1);
 }
 
+bool MergeQueue::IsMerging(const std::string& session_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return running_ == session_id;
+}
+
 void MergeQueue::WaitUntilIdle() const {
   std::unique_lock<std::mutex> lock(mutex_);
   state_changed_.wait(lock, [&] {

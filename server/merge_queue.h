@@ -86,6 +86,9 @@ class MergeQueue {
   // Number of sessions waiting or running.
   size_t pending() const;
 
+  // True while the worker runs the merge of `session_id`.
+  bool IsMerging(const std::string& session_id) const;
+
   // Blocks until no merge is queued or running and no administrative task is waiting or
   // running, or until the worker has stopped. Tests wait on it instead of sleeping.
   void WaitUntilIdle() const;

@@ -10,6 +10,7 @@
 #include "core/common/file_bytes.h"
 #include "server/auth/audit_log.h"
 #include "server/auth/authorizer.h"
+#include "server/client_text.h"
 #include "server/feature_pool.h"
 #include "server/map_view.h"
 #include "server/memory_release.h"
@@ -130,14 +131,30 @@ core::Status ExomapServer::ReloadTokens() {
   return reloaded;
 }
 
+// A session whose merge was cut off this many starts in a row is not tried again.
+constexpr int64_t kMaxInterruptedMerges = 3;
+
+core::Status ExomapServer::RecoverInterruptedMerges() {
+  core::StatusOr<std::vector<storage::InterruptedMerge>> recovered =
+      store_->RecoverInterruptedMerges(kMaxInterruptedMerges);
+  if (!recovered.ok()) return recovered.status();
+  for (const storage::InterruptedMerge& s : *recovered) {
+    spdlog::warn("session {} '{}': its merge was cut off (exomapd crashed or was killed), {} "
+                 "time(s) in a row: {}",
+                 s.id, ClientText(s.name), s.interruptions,
+                 s.rejected ? "rejected, not tried again" : "merged again");
+  }
+  return core::Status::Ok();
+}
+
 core::Status ExomapServer::QueueUnmergedSessions() {
   std::string token;
   do {
     core::StatusOr<core::SessionPage> page = store_->ListSessions(1000, token);
     if (!page.ok()) return page.status();
     for (const core::SessionSummary& s : page->sessions) {
-      if (s.state == core::SessionState::kReceived || s.state == core::SessionState::kMerging) {
-        spdlog::info("session {} '{}' is not merged yet: queued", s.id, s.name);
+      if (s.state == core::SessionState::kReceived) {
+        spdlog::info("session {} '{}' is not merged yet: queued", s.id, ClientText(s.name));
         merge_queue_->Enqueue(s.id);
       }
     }
@@ -153,6 +170,11 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   if (server->ctx_.config.store_path.empty()) server->ctx_.config.store_path = DefaultStorePath();
   const std::string& store_path = server->ctx_.config.store_path;
   EXOMAP_RETURN_IF_ERROR(EnsureParentDirectory(store_path));
+  if (store_path != ":memory:") {
+    core::StatusOr<std::unique_ptr<StoreLock>> lock = StoreLock::Acquire(store_path);
+    if (!lock.ok()) return lock.status();
+    server->store_lock_ = std::move(lock).value();
+  }
   // Security first: a bad certificate or tokens file fails before the map is loaded.
   core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = ListenCredentials(config);
   if (!credentials.ok()) return credentials.status();
@@ -193,6 +215,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->ctx_.merges = server->merge_queue_.get();
   server->feature_pool_ = std::make_unique<FeaturePool>(config.workers, merge_options.features);
   server->ctx_.features = server->feature_pool_.get();
+  EXOMAP_RETURN_IF_ERROR(server->RecoverInterruptedMerges());
   EXOMAP_RETURN_IF_ERROR(server->QueueUnmergedSessions());
 
   server->session_service_ = std::make_unique<SessionServiceImpl>(server->ctx_);

@@ -9,6 +9,7 @@
 #include "core/common/status.h"
 #include "server/config.h"
 #include "server/service_context.h"
+#include "server/store_lock.h"
 #include "storage/sqlite_store.h"
 
 namespace exomap::server {
@@ -48,12 +49,15 @@ class ExomapServer {
 
  private:
   ExomapServer();
-  // Queues every stored session whose merge has not ended, in upload order (merges
-  // interrupted by a crash or a restart are redone).
+  // Sessions an earlier exomapd left merging (it crashed or was killed mid-merge) go back to
+  // received, or after kMaxInterruptedMerges such starts in a row to rejected.
+  core::Status RecoverInterruptedMerges();
+  // Queues every stored session waiting for its merge (state received), in upload order.
   core::Status QueueUnmergedSessions();
   // Loads the tokens file and opens the audit log, as the config says.
   core::Status StartAuth();
 
+  std::unique_ptr<StoreLock> store_lock_;  // first: released after the store is closed
   std::unique_ptr<storage::SqliteStore> store_;
   std::unique_ptr<MapView> map_view_;
   std::unique_ptr<auth::Authorizer> authorizer_;

@@ -3,6 +3,7 @@
 #include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
+#include "server/session_id.h"
 
 namespace exomap::server {
 namespace {
@@ -54,16 +55,18 @@ void ToProto(const core::InterSessionEdge& in, v1::MapEdge* out) {
 grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
                                 const v1::WatchSessionRequest& request,
                                 grpc::ServerWriter<v1::MergeProgress>* writer) {
-  core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(request.id());
+  std::string id;
+  if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
+  core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
   if (!summary.ok()) return ToGrpcStatus(summary.status());
   MergeProgressEvent event;
   int64_t seq = 0;
   ProgressBoard& board = ctx.merges->board();
-  if (!board.Latest(request.id(), &event, &seq)) {
+  if (!board.Latest(id, &event, &seq)) {
     if (IsTerminal(summary->state)) {
       event = FinalEventFromStore(*summary);
     } else {
-      event.session_id = request.id();  // stored, its merge not yet started
+      event.session_id = id;  // stored, its merge not yet started
       event.state = summary->state;
     }
   }
@@ -71,7 +74,7 @@ grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
   while (true) {
     ToProto(event, &message);
     if (!writer->Write(message) || event.done) return grpc::Status::OK;
-    while (!board.WaitNewer(request.id(), seq, std::chrono::milliseconds(200), &event, &seq)) {
+    while (!board.WaitNewer(id, seq, std::chrono::milliseconds(200), &event, &seq)) {
       if (rpc->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "watch cancelled");
       if (ctx.shutting_down) {
         return grpc::Status(grpc::StatusCode::UNAVAILABLE,
@@ -83,7 +86,10 @@ grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
 
 grpc::Status HandleGetTrajectory(ServiceContext& ctx, const v1::GetTrajectoryRequest& request,
                                  v1::GetTrajectoryResponse* response) {
-  const std::string& id = request.session_id();
+  std::string id;
+  if (grpc::Status s = SessionIdOfRequest(request.session_id(), "session_id", &id); !s.ok()) {
+    return s;
+  }
   core::StatusOr<core::SessionHeader> header = ctx.store->GetSessionHeader(id);
   if (!header.ok()) return ToGrpcStatus(header.status());
   core::StatusOr<core::MapState> head = ctx.maps->LoadHead();

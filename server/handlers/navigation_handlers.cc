@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/planning/roadmap.h"
+#include "server/client_text.h"
 #include "server/map_view.h"
 #include "server/place_labels.h"
 
@@ -81,9 +82,9 @@ grpc::Status GoalForLabel(const MapSnapshot& snap, const std::string& label,
   const LabelledPlace* place = NearestPlaceWithLabel(snap.places, label, start);
   if (!place) {
     return grpc::Status(grpc::StatusCode::NOT_FOUND,
-                        "no place labelled '" + label + "' in map version " +
-                            std::to_string(snap.version) + "; known labels: " +
-                            Join(KnownLabels(snap.places)));
+                        BoundedMessage("no place labelled '" + ClientText(label) +
+                                       "' in map version " + std::to_string(snap.version) +
+                                       "; known labels: " + Join(KnownLabels(snap.places))));
   }
   const Eigen::Vector2d centroid = place->centroid.head<2>();
   *goal = snap.roadmap->NearestValid(centroid, kCentroidGoalRadius);
@@ -145,7 +146,8 @@ grpc::Status HandlePlanPath(ServiceContext& ctx, grpc::ServerContext* rpc,
   }
   if (!goal) {
     response->set_status(v1::PLAN_STATUS_GOAL_NOT_TRAVERSABLE);
-    response->set_message("no traversable pose near place '" + request.goal_label() + "'");
+    response->set_message("no traversable pose near place '" + ClientText(request.goal_label()) +
+                          "'");
     return grpc::Status::OK;
   }
   // A point a little off walkable ground (a goal picked on a wall's edge, a start read

@@ -2,8 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include "server/client_text.h"
 #include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
+#include "server/merge_queue.h"
+#include "server/session_id.h"
 
 namespace exomap::server {
 namespace {
@@ -11,21 +14,33 @@ namespace {
 constexpr int kDefaultPageSize = 100;
 constexpr int kMaxPageSize = 1000;
 
-grpc::Status RequireId(const std::string& id) {
-  if (id.empty()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "session id is empty");
-  return grpc::Status::OK;
+// Deletes a session left merging by a merge that is not running (an earlier exomapd cut it
+// off): on the merge worker between merges, so that no merge can be running, the session
+// is marked rejected and then deleted as any other. A session whose merge ended meanwhile
+// is deleted as it now is.
+core::Status DeleteAfterInterruptedMerge(ServiceContext& ctx, const std::string& id) {
+  return ctx.merges->RunExclusive([&]() -> core::Status {
+    core::StatusOr<core::SessionSummary> now = ctx.store->GetSessionSummary(id);
+    if (!now.ok()) return now.status();
+    if (now->state == core::SessionState::kMerging) {
+      EXOMAP_RETURN_IF_ERROR(ctx.store->SetSessionState(
+          id, core::SessionState::kRejected, "its merge was cut off; deleted by an admin"));
+    }
+    return ctx.store->DeleteSession(id);
+  });
 }
 
 }  // namespace
 
 grpc::Status HandleGetSession(ServiceContext& ctx, const v1::GetSessionRequest& request,
                               v1::GetSessionResponse* response) {
-  if (grpc::Status s = RequireId(request.id()); !s.ok()) return s;
-  core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(request.id());
+  std::string id;
+  if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
+  core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
   if (!summary.ok()) return ToGrpcStatus(summary.status());
   convert::ToProto(*summary, response->mutable_session());
   if (request.include_graph()) {
-    core::StatusOr<core::SessionHeader> header = ctx.store->GetSessionHeader(request.id());
+    core::StatusOr<core::SessionHeader> header = ctx.store->GetSessionHeader(id);
     if (!header.ok()) return ToGrpcStatus(header.status());
     convert::ToProto(*header, response->mutable_header());
   }
@@ -48,18 +63,19 @@ grpc::Status HandleListSessions(ServiceContext& ctx, const v1::ListSessionsReque
 
 grpc::Status HandleDeleteSession(ServiceContext& ctx, const v1::DeleteSessionRequest& request,
                                  v1::DeleteSessionResponse* response) {
-  if (grpc::Status s = RequireId(request.id()); !s.ok()) return s;
-  core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(request.id());
+  std::string id;
+  if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
+  core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
   if (!summary.ok()) return ToGrpcStatus(summary.status());
-  if (summary->state == core::SessionState::kMerging) {
-    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
-                        "session " + request.id() + " is being merged; delete it after the merge "
-                        "has ended (exomap upload --wait or WatchSession shows when)");
-  }
-  core::Status deleted = ctx.store->DeleteSession(request.id());
+  // The store refuses a session in state merging (checked in the delete's transaction); one
+  // whose merge is not running was left so by an interrupted merge and may go.
+  const bool interrupted =
+      summary->state == core::SessionState::kMerging && !ctx.merges->IsMerging(id);
+  core::Status deleted =
+      interrupted ? DeleteAfterInterruptedMerge(ctx, id) : ctx.store->DeleteSession(id);
   if (!deleted.ok()) return ToGrpcStatus(deleted);
   convert::ToProto(*summary, response->mutable_deleted());
-  spdlog::info("session {} '{}' deleted", summary->id, summary->name);
+  spdlog::info("session {} '{}' deleted", summary->id, ClientText(summary->name));
   return grpc::Status::OK;
 }
 

@@ -5,10 +5,12 @@
 #include <unordered_set>
 
 #include "core/session/session_validation.h"
+#include "server/client_text.h"
 #include "server/convert/session_convert.h"
 #include "server/feature_pool.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
+#include "server/session_id.h"
 #include "storage/session_digest.h"
 
 namespace exomap::server {
@@ -32,6 +34,7 @@ grpc::Status ReadHeader(const ServiceContext& ctx,
   }
   core::StatusOr<core::SessionHeader> header = convert::FromProto(request.header());
   if (!header.ok()) return ToGrpcStatus(header.status());
+  header->id = NormalizedSessionId(header->id);
   core::Status valid = core::ValidateSessionHeader(*header, ctx.config.upload_limits);
   if (!valid.ok()) return ToGrpcStatus(valid);
   session->header = std::move(header).value();
@@ -88,13 +91,14 @@ void StoreFeatures(ServiceContext& ctx, const std::string& session_id, PendingFe
   for (auto& [vertex_id, future] : *features) {
     FeaturePool::Result blobs = future.get();
     if (!blobs.ok()) {
-      spdlog::warn("session {}: features left to the merge: {}", session_id, blobs.status().message());
+      spdlog::warn("session {}: features left to the merge: {}", session_id,
+                   BoundedMessage(blobs.status().message()));
       continue;
     }
     core::Status put = core::merge::PutFeatureBlobs(*ctx.store, session_id, vertex_id, *blobs);
     if (!put.ok()) {
       spdlog::warn("session {}: features of vertex {} not stored: {}", session_id, vertex_id,
-                   put.message());
+                   BoundedMessage(put.message()));
       continue;
     }
     ++stored;
@@ -119,13 +123,15 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
     status = grpc::Status(grpc::StatusCode::CANCELLED, "upload cancelled");
   }
   if (!status.ok()) {
-    spdlog::warn("upload of session '{}' refused: {}", session.header.id, status.error_message());
+    spdlog::warn("upload of session '{}' refused: {}", ClientText(session.header.id),
+                 BoundedMessage(status.error_message()));
     return status;
   }
   core::StatusOr<core::PutSessionResult> put =
       ctx.store->PutSession(session, storage::SessionDigest(session));
   if (!put.ok()) {
-    spdlog::warn("upload of session {} not stored: {}", session.header.id, put.status().ToString());
+    spdlog::warn("upload of session {} not stored: {}", session.header.id,
+                 BoundedMessage(put.status().ToString()));
     return ToGrpcStatus(put.status());
   }
   if (put->summary.state == core::SessionState::kReceived) {
@@ -135,7 +141,7 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
   convert::ToProto(put->summary, response->mutable_session());
   response->set_already_stored(put->already_stored);
   spdlog::info("session {} '{}' {} ({} vertices, {} keyframes, {} bytes)", put->summary.id,
-               put->summary.name, put->already_stored ? "was already stored" : "stored",
+               ClientText(put->summary.name), put->already_stored ? "was already stored" : "stored",
                put->summary.vertex_count, put->summary.keyframe_count, put->summary.blob_bytes);
   return grpc::Status::OK;
 }

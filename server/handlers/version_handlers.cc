@@ -4,11 +4,13 @@
 
 #include <algorithm>
 
+#include "server/client_text.h"
 #include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/map_view.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
+#include "server/session_id.h"
 
 namespace exomap::server {
 namespace {
@@ -40,8 +42,11 @@ void PublishRolledBack(ServiceContext& ctx, const core::RollbackResult& result) 
   }
 }
 
+// Whether a session may be merged again; asked on the merge worker between merges, where a
+// session in state merging is one whose merge an earlier exomapd cut off.
 bool CanRemerge(core::SessionState state) {
-  return state == core::SessionState::kRolledBack || state == core::SessionState::kRejected;
+  return state == core::SessionState::kRolledBack || state == core::SessionState::kRejected ||
+         state == core::SessionState::kMerging;
 }
 
 }  // namespace
@@ -88,8 +93,8 @@ grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& requ
 
 grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionRequest& request,
                                   v1::RemergeSessionResponse* response) {
-  const std::string& id = request.id();
-  if (id.empty()) return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "session id is empty");
+  std::string id;
+  if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
   core::SessionSummary summary;
   core::Status status = ctx.merges->RunExclusive([&]() -> core::Status {
     core::StatusOr<core::SessionSummary> stored = ctx.store->GetSessionSummary(id);
@@ -97,7 +102,8 @@ grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionR
     if (!CanRemerge(stored->state)) {
       return core::FailedPrecondition(
           "session " + id + " is " + core::SessionStateName(stored->state) +
-          "; only rolled_back or rejected sessions can be merged again");
+          "; only rolled_back or rejected sessions (or one left merging by an interrupted "
+          "merge) can be merged again");
     }
     EXOMAP_RETURN_IF_ERROR(ctx.store->SetSessionState(id, core::SessionState::kReceived, ""));
     summary = std::move(stored).value();
@@ -107,7 +113,7 @@ grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionR
   });
   if (!status.ok()) return ToGrpcStatus(status);
   ctx.merges->Enqueue(id);
-  spdlog::info("session {} '{}' queued to be merged again", id, summary.name);
+  spdlog::info("session {} '{}' queued to be merged again", id, ClientText(summary.name));
   convert::ToProto(summary, response->mutable_session());
   return grpc::Status::OK;
 }

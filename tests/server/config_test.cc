@@ -105,5 +105,24 @@ TEST(GrpcStatusTest, CodesMapOneToOne) {
   EXPECT_TRUE(ToGrpcStatus(core::Status::Ok()).ok());
 }
 
+// Core's validation messages quote what the client sent; the status made of them is short
+// and has no control bytes, and keeps the reason at its end.
+TEST(GrpcStatusTest, MessagesAreBoundedAndFreeOfControlBytes) {
+  const std::string id = "\x1b[31m\n" + std::string(4 << 20, 'a');
+  const grpc::Status status = ToGrpcStatus(
+      core::InvalidArgument("session id '" + id + "' must be a UUID (8-4-4-4-12 digits)"));
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  const std::string& message = status.error_message();
+  EXPECT_LE(message.size(), 1024u);
+  EXPECT_EQ(message.find('\x1b'), std::string::npos);
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  EXPECT_THAT(message, ::testing::StartsWith("session id '\\x1b[31m\\naaa"));
+  EXPECT_THAT(message, ::testing::HasSubstr(" bytes omitted)..."));
+  EXPECT_THAT(message, ::testing::EndsWith("aaa' must be a UUID (8-4-4-4-12 digits)"));
+  EXPECT_EQ(ToGrpcStatus(core::NotFound("caf\xc3\xa9 \"x\"")).error_message(),
+            "caf\xc3\xa9 \"x\"")
+      << "a short message keeps its UTF-8 and quotes";
+}
+
 }  // namespace
 }  // namespace exomap::server
