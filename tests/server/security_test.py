@@ -452,6 +452,62 @@ class SecurityTest(unittest.TestCase):
         ports = listening_tcp_ports(self.daemon.process.pid)
         self.assertEqual(ports, [int(self.daemon.address.rsplit(":", 1)[1])])
 
+    def test_hostile_strings_get_short_escaped_errors_and_never_reach_the_log(self):
+        """Ids, tokens and labels of 1-4 MiB, or with a newline and an ANSI escape, get our
+        INVALID_ARGUMENT / NOT_FOUND with a short message; the log gains neither."""
+        directory = os.path.join(self.tmp, "hostile")
+        os.makedirs(directory)
+        daemon = Daemon(directory, "")
+        injected = "x\nINJECTED-LINE \x1b[31mred"
+        values = [injected, injected + "a" * (1 << 20), "b" * (4 << 20) + injected]
+        p = self.by_path
+        requests = []
+        for value in values:
+            requests += [
+                (p["/exomap.v1.SessionService/GetSession"], {"id": value}),
+                (p["/exomap.v1.AdminService/DeleteSession"], {"id": value}),
+                (p["/exomap.v1.AdminService/RemergeSession"], {"id": value}),
+                (p["/exomap.v1.MapService/GetTrajectory"], {"session_id": value}),
+                (p["/exomap.v1.AdminService/ListSessions"], {"page_token": value}),
+            ]
+        try:
+            with grpc.insecure_channel(daemon.address) as channel:
+                for method, fields in requests:
+                    code, message = call_details(channel, method, None, method.request(**fields))
+                    what = "%s %s" % (method.path, list(fields))
+                    self.assertIn(code, (grpc.StatusCode.INVALID_ARGUMENT,
+                                         grpc.StatusCode.NOT_FOUND), what + ": " + message[:300])
+                    self.assertLess(len(message), 1100, what)
+                    self.assertNotIn("\n", message, what)
+                    self.assertNotIn("\x1b", message, what)
+                watch = p["/exomap.v1.SessionService/WatchSession"]
+                upload = p["/exomap.v1.SessionService/UploadSession"]
+                for value in values:
+                    with self.assertRaises(grpc.RpcError) as raised:
+                        next(channel.unary_stream(
+                            watch.path, request_serializer=watch.request.SerializeToString,
+                            response_deserializer=watch.response.FromString)(
+                                watch.request(id=value), timeout=10))
+                    header = upload.request()
+                    header.header.id = value
+                    header.header.name = value[:200]
+                    with self.assertRaises(grpc.RpcError) as uploaded:
+                        channel.stream_unary(
+                            upload.path, request_serializer=upload.request.SerializeToString,
+                            response_deserializer=upload.response.FromString)(
+                                iter([header]), timeout=10)
+                    for error in (raised.exception, uploaded.exception):
+                        self.assertEqual(error.code(), grpc.StatusCode.INVALID_ARGUMENT,
+                                         error.details()[:300])
+                        self.assertLess(len(error.details()), 1100)
+                        self.assertNotIn("\x1b", error.details())
+        finally:
+            daemon.stop()
+        log = daemon.stderr()
+        self.assertNotIn("\x1b", log)
+        self.assertFalse([l for l in log.splitlines() if l.startswith("INJECTED")], log[-2000:])
+        self.assertLess(len(log), 200000, "client strings are bounded in the log too")
+
     def test_client_certificates_are_required_and_cn_entries_give_roles(self):
         directory = os.path.join(self.tmp, "mtls")
         os.makedirs(directory)
