@@ -1,6 +1,8 @@
 #include "core/io/pcd.h"
 
+#include <algorithm>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <sstream>
 
@@ -72,8 +74,12 @@ StatusOr<PcdHeader> ParseHeader(const std::string& bytes, const std::string& sou
   }
   if (header.data.empty()) return Bad(source, "no DATA line");
   header.data_offset = pos;
-  if (header.points < 0) header.points = width * height;
-  if (header.points < 0) return Bad(source, "no POINTS or WIDTH");
+  if (header.points < 0) {
+    if (width < 0 || height < 0) return Bad(source, "no POINTS or WIDTH");
+    if (height != 0 && width > std::numeric_limits<int64_t>::max() / height)
+      return Bad(source, "WIDTH * HEIGHT is too large");
+    header.points = width * height;
+  }
   const size_t n = header.fields.size();
   if (sizes.size() != n || types.size() != n || (!counts.empty() && counts.size() != n))
     return Bad(source, "FIELDS, SIZE, TYPE and COUNT disagree in length");
@@ -121,6 +127,9 @@ double ReadValue(const char* p, int size) {
   return v;
 }
 
+// The most bytes LZF writes per byte read: a 3-byte back reference copies up to 264 bytes.
+constexpr size_t kLzfMaxExpansion = 88;
+
 // LZF decompression (liblzf's format, as PCL writes it); false on malformed input.
 bool LzfDecompress(const uint8_t* in, size_t in_len, uint8_t* out, size_t out_len) {
   size_t ip = 0, op = 0;
@@ -148,6 +157,27 @@ bool LzfDecompress(const uint8_t* in, size_t in_len, uint8_t* out, size_t out_le
   return op == out_len;
 }
 
+// The fewest bytes one point takes in the data after the header: its values in binary, a
+// character and a separator per value in ascii.
+size_t MinPointBytes(const PcdHeader& h) {
+  return h.data == "ascii" ? 2 * h.values_per_point : h.point_bytes;
+}
+
+// InvalidArgument naming the file, POINTS and the file size unless the ascii or binary data
+// after the header can hold h.points points; checked before anything is allocated for them,
+// so that POINTS 10^13 is an error rather than an allocation.
+Status CheckPointsFitFile(const std::string& bytes, const PcdHeader& h, const std::string& source) {
+  const size_t each = std::max<size_t>(MinPointBytes(h), 1);
+  const size_t remain = bytes.size() - h.data_offset;
+  // The last ascii value may end without its separator.
+  const size_t room = remain + (h.data == "ascii" ? 1 : 0);
+  if (static_cast<uint64_t>(h.points) <= room / each) return Status::Ok();
+  return Bad(source, "the header declares " + std::to_string(h.points) + " points of at least " +
+                         std::to_string(each) + " bytes each, but the file has " +
+                         std::to_string(bytes.size()) + " bytes, " + std::to_string(remain) +
+                         " of them after the header");
+}
+
 StatusOr<std::vector<Eigen::Vector3d>> ParseAscii(const std::string& bytes, const PcdHeader& h,
                                                   const std::string& source) {
   std::istringstream in(bytes.substr(h.data_offset));
@@ -168,8 +198,6 @@ StatusOr<std::vector<Eigen::Vector3d>> ParseAscii(const std::string& bytes, cons
 
 StatusOr<std::vector<Eigen::Vector3d>> ParseBinary(const std::string& bytes, const PcdHeader& h,
                                                    const std::string& source) {
-  const size_t need = h.point_bytes * static_cast<size_t>(h.points);
-  if (bytes.size() - h.data_offset < need) return Bad(source, "binary data is truncated");
   const char* data = bytes.data() + h.data_offset;
   const PcdField &fx = FieldNamed(h, "x"), &fy = FieldNamed(h, "y"), &fz = FieldNamed(h, "z");
   std::vector<Eigen::Vector3d> points(h.points);
@@ -190,7 +218,11 @@ StatusOr<std::vector<Eigen::Vector3d>> ParseCompressed(const std::string& bytes,
   std::memcpy(&packed, bytes.data() + h.data_offset, 4);
   std::memcpy(&raw, bytes.data() + h.data_offset + 4, 4);
   if (bytes.size() - h.data_offset - 8 < packed) return Bad(source, "compressed data is truncated");
-  if (raw != h.point_bytes * static_cast<size_t>(h.points)) return Bad(source, "compressed size disagrees with POINTS");
+  if (raw % h.point_bytes != 0 || static_cast<uint64_t>(h.points) != raw / h.point_bytes)
+    return Bad(source, "compressed size disagrees with POINTS");
+  if (raw / kLzfMaxExpansion > packed)
+    return Bad(source, "compressed data of " + std::to_string(packed) + " bytes cannot hold the " +
+                           std::to_string(raw) + " bytes of " + std::to_string(h.points) + " points");
   std::vector<uint8_t> data(raw);
   if (!LzfDecompress(reinterpret_cast<const uint8_t*>(bytes.data() + h.data_offset + 8), packed,
                      data.data(), raw))
@@ -211,6 +243,9 @@ StatusOr<std::vector<Eigen::Vector3d>> ParseCompressed(const std::string& bytes,
 StatusOr<std::vector<Eigen::Vector3d>> ParsePcd(const std::string& bytes, const std::string& source_name) {
   auto header = ParseHeader(bytes, source_name);
   if (!header.ok()) return header.status();
+  if (header->data == "ascii" || header->data == "binary") {
+    EXOMAP_RETURN_IF_ERROR(CheckPointsFitFile(bytes, *header, source_name));
+  }
   if (header->data == "ascii") return ParseAscii(bytes, *header, source_name);
   if (header->data == "binary") return ParseBinary(bytes, *header, source_name);
   if (header->data == "binary_compressed") return ParseCompressed(bytes, *header, source_name);

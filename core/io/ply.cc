@@ -1,5 +1,6 @@
 #include "core/io/ply.h"
 
+#include <algorithm>
 #include <bit>
 #include <cerrno>
 #include <cmath>
@@ -256,23 +257,41 @@ Status TruncatedError(const std::string& source, const std::string& element, int
                          std::to_string(index));
 }
 
+// The fewest bytes one entry of `element` can take: in binary its fixed-size values and the
+// length of each list (a list may be empty); in ascii a non-blank character and a line end.
+size_t MinEntryBytes(const PlyElement& element, PlyFormat format) {
+  if (format == PlyFormat::kAscii) return 2;
+  size_t bytes = 0;
+  for (const PlyProperty& p : element.properties) {
+    bytes += TypeSize(p.is_list ? p.count_type : p.type);
+  }
+  return bytes;
+}
+
+// InvalidArgument naming the file, the declared count and the file size unless the bytes
+// from `pos` on can hold element.count entries; checked before anything is reserved for
+// them, so that a header declaring 10^13 vertices is an error rather than an allocation.
+Status CheckCountFitsFile(const std::string& bytes, size_t pos, const PlyElement& element,
+                          PlyFormat format, const std::string& source) {
+  const size_t each = std::max<size_t>(MinEntryBytes(element, format), 1);
+  const size_t remain = pos < bytes.size() ? bytes.size() - pos : 0;
+  // The last ascii line may end without its line end.
+  const size_t room = remain + (format == PlyFormat::kAscii ? 1 : 0);
+  if (static_cast<uint64_t>(element.count) <= room / each) return Status::Ok();
+  return InvalidArgument(source + ": truncated: the header declares " +
+                         std::to_string(element.count) + " " + element.name +
+                         " entries of at least " + std::to_string(each) +
+                         " bytes each, but the file has " + std::to_string(bytes.size()) +
+                         " bytes and " + std::to_string(remain) +
+                         " remain for them");
+}
+
 // Reads (or, when out is null, skips) one binary element; advances *pos.
 Status ReadBinaryElement(const std::string& bytes, const PlyElement& element,
                          const VertexLayout* layout, const std::string& source, size_t* pos,
                          LabeledCloud* out) {
-  bool fixed = true;
-  size_t stride = 0;
-  for (const PlyProperty& p : element.properties) {
-    fixed = fixed && !p.is_list;
-    stride += TypeSize(p.type);
-  }
-  if (fixed &&
-      static_cast<uint64_t>(element.count) > (bytes.size() - *pos) / std::max<size_t>(stride, 1)) {
-    return InvalidArgument(source + ": truncated: " + std::to_string(element.count) + " " +
-                           element.name + " entries need " +
-                           std::to_string(element.count * stride) + " bytes, " +
-                           std::to_string(bytes.size() - *pos) + " remain");
-  }
+  EXOMAP_RETURN_IF_ERROR(
+      CheckCountFitsFile(bytes, *pos, element, PlyFormat::kBinaryLittleEndian, source));
   if (out != nullptr) {
     out->points.reserve(element.count);
     if (layout->label >= 0) out->labels.reserve(element.count);
@@ -332,6 +351,7 @@ bool ParseAsciiNumber(const std::string& token, bool integral, double* value) {
 Status ReadAsciiElement(const std::string& bytes, const PlyElement& element,
                         const VertexLayout* layout, const std::string& source, size_t* pos,
                         int* line_no, LabeledCloud* out) {
+  EXOMAP_RETURN_IF_ERROR(CheckCountFitsFile(bytes, *pos, element, PlyFormat::kAscii, source));
   std::string line;
   for (int64_t i = 0; i < element.count; ++i) {
     do {

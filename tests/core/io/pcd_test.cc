@@ -74,6 +74,47 @@ TEST(PcdTest, ErrorsNameTheProblem) {
   EXPECT_EQ(ReadPcd("/nonexistent.pcd").status().code(), StatusCode::kNotFound);
 }
 
+// A header of float x y z and `points` points (any number, unlike Header's int).
+std::string XyzHeader(const std::string& points, const std::string& data) {
+  return "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + points +
+         "\nHEIGHT 1\nPOINTS " + points + "\nDATA " + data + "\n";
+}
+
+TEST(PcdTest, PointCountsBeyondTheFileAreRefusedBeforeAllocating) {
+  struct Case {
+    std::string bytes, expected;
+  };
+  const std::string ten13 = "10000000000000";
+  const std::string wraps = "1537228672809129302";  // * 12 bytes wraps around 2^64 to 8
+  const Case cases[] = {
+      {XyzHeader(ten13, "ascii") + "1 2 3\n", "declares 10000000000000 points of at least 6 bytes each"},
+      {XyzHeader(ten13, "binary") + std::string(12, '\0'), "declares 10000000000000 points of at least 12 bytes"},
+      {XyzHeader(wraps, "binary") + std::string(12, '\0'), "declares " + wraps + " points"},
+  };
+  for (const Case& c : cases) {
+    const auto cloud = ParsePcd(c.bytes, "big.pcd");
+    ASSERT_FALSE(cloud.ok()) << c.expected;
+    EXPECT_EQ(cloud.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(cloud.status().message().find("big.pcd: "), std::string::npos) << cloud.status().message();
+    EXPECT_NE(cloud.status().message().find(c.expected), std::string::npos) << cloud.status().message();
+    EXPECT_NE(cloud.status().message().find("the file has " + std::to_string(c.bytes.size()) + " bytes"),
+              std::string::npos)
+        << cloud.status().message();
+  }
+}
+
+TEST(PcdTest, CompressedRawSizesBeyondWhatTheDataCanHoldAreRefused) {
+  // 333333333 points of 12 bytes: a raw size of 3999999996 bytes from 3 compressed bytes.
+  std::string bytes = XyzHeader("333333333", "binary_compressed");
+  const uint32_t sizes[2] = {3, 3999999996u};
+  bytes.append(reinterpret_cast<const char*>(sizes), 8);
+  bytes += std::string(3, '\0');
+  const auto cloud = ParsePcd(bytes, "big.pcd");
+  ASSERT_FALSE(cloud.ok());
+  EXPECT_EQ(cloud.status().message(),
+            "big.pcd: compressed data of 3 bytes cannot hold the 3999999996 bytes of 333333333 points");
+}
+
 TEST(PcdTest, ReadsTheRealCompressedScans) {
   const auto path = std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data/terrain/samp11-utm.pcd";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;

@@ -187,6 +187,51 @@ TEST(PlyTest, HugeVertexCountIsRefusedWithoutAllocating) {
   EXPECT_THAT(cloud.status().message(), HasSubstr("truncated"));
 }
 
+// Header counts are checked against the bytes the file has before anything is reserved for
+// them: 10^13 vertices in a small file is an error naming the file, the count and its size.
+TEST(PlyTest, CountsBeyondTheFileAreRefusedBeforeReserving) {
+  struct Case {
+    std::string bytes, expected;
+  };
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  const Case cases[] = {
+      // Binary with a list: not a fixed stride, each vertex at least 12 + 1 bytes.
+      {"ply\nformat binary_little_endian 1.0\nelement vertex 10000000000000\n" + xyz +
+           "property list uchar int rings\nend_header\n" + std::string(26, '\0'),
+       "declares 10000000000000 vertex entries of at least 13 bytes each"},
+      // Ascii: each vertex needs a line.
+      {"ply\nformat ascii 1.0\nelement vertex 10000000000000\n" + xyz + "end_header\n1 2 3\n",
+       "declares 10000000000000 vertex entries of at least 2 bytes each"},
+      // A skipped element before the vertices is checked too.
+      {"ply\nformat ascii 1.0\nelement face 10000000000000\nproperty list uchar int v\n"
+       "element vertex 1\n" + xyz + "end_header\n3 0 1 2\n1 2 3\n",
+       "declares 10000000000000 face entries"},
+  };
+  for (const Case& c : cases) {
+    StatusOr<LabeledCloud> cloud = ParsePly(c.bytes, "keyframes/3/cloud.ply");
+    ASSERT_FALSE(cloud.ok()) << c.expected;
+    EXPECT_EQ(cloud.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_THAT(cloud.status().message(), HasSubstr("keyframes/3/cloud.ply: truncated: "));
+    EXPECT_THAT(cloud.status().message(), HasSubstr(c.expected));
+    EXPECT_THAT(cloud.status().message(),
+                HasSubstr("the file has " + std::to_string(c.bytes.size()) + " bytes"));
+  }
+}
+
+TEST(PlyTest, ReadPlyNamesThePathOfAFileDeclaringTooManyVertices) {
+  const auto path = TempPath("huge.ply");
+  WriteText(path,
+            "ply\nformat binary_little_endian 1.0\nelement vertex 10000000000000\n"
+            "property float x\nproperty float y\nproperty float z\nproperty list uchar int r\n"
+            "end_header\n");
+  StatusOr<LabeledCloud> cloud = ReadPly(path);
+  std::filesystem::remove(path);
+  ASSERT_FALSE(cloud.ok());
+  EXPECT_THAT(cloud.status().message(), HasSubstr(path.string() + ": truncated: the header declares "
+                                                  "10000000000000 vertex entries"));
+  EXPECT_THAT(cloud.status().message(), HasSubstr("0 remain for them"));
+}
+
 TEST(PlyTest, MissingFileNamesPath) {
   StatusOr<LabeledCloud> cloud = ReadPly("/nonexistent/dir/cloud.ply");
   ASSERT_FALSE(cloud.ok());
