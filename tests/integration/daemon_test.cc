@@ -163,6 +163,25 @@ TEST_F(DaemonTest, DeletingAMergedSessionIsRefusedAndUnknownIdsAreNotFound) {
   }
 }
 
+// One exomapd per store: a second refuses at start naming the store, and a SIGKILLed one
+// leaves no lock behind (flock dies with its process).
+TEST_F(DaemonTest, ASecondDaemonOnTheSameStoreRefusesAndAKilledOneBlocksNothing) {
+  const std::string id = UploadedId();
+  CommandResult second = RunBinary("exomapd", {"--store", store_.string(), "--listen",
+                                               "127.0.0.1:0"});
+  EXPECT_EQ(second.exit_code, 1) << second.err;
+  EXPECT_THAT(second.err, HasSubstr("store " + store_.string() +
+                                    " is in use by another exomapd (pid "));
+  EXPECT_TRUE(std::regex_search(second.err, std::regex(R"(\(pid [0-9]+;)"))) << second.err;
+  EXPECT_THAT(ListedIds(), ::testing::ElementsAre(id)) << "the first keeps serving";
+
+  EXPECT_EQ(daemon_.Stop(SIGKILL), -SIGKILL);
+  EXPECT_TRUE(std::filesystem::exists(store_.string() + ".lock"));
+  ASSERT_TRUE(daemon_.Start(store_)) << "a killed daemon's lock blocked the restart: "
+                                     << daemon_.error();
+  EXPECT_THAT(ListedIds(), ::testing::ElementsAre(id));
+}
+
 TEST_F(DaemonTest, PlainGrpcHealthCheckAnswersServing) {
   client::ExomapClient client(daemon_.address());
   auto serving = client.IsServing();
