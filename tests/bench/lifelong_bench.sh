@@ -537,6 +537,9 @@ elif [ "$BASELINE" = 1 ]; then
         echo "map-to-map distance $a -> $b failed: $d"
       fi
     done
+    python3 tests/bench/voxel_overlap.py --names default full_replay \
+      "$WORK/run-default/final.ply" "$WORK/run-full_replay/final.ply" ||
+      echo "voxel overlap: voxel_overlap.py failed"
   fi
   for m in default full_replay; do
     echo "[$m] $(grep '^walk #' <<<"${SUMMARY[$m]:-}" || echo 'no summary')"
