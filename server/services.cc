@@ -63,9 +63,27 @@ std::string Method(const char* service, const char* name) { return std::string(s
 
 }  // namespace
 
-grpc::Status SessionServiceImpl::UploadSession(grpc::ServerContext* rpc,
-                                               grpc::ServerReader<v1::UploadSessionRequest>* reader,
-                                               v1::UploadSessionResponse* response) {
+// UploadSession is method 0 of exomap.v1.SessionService, as the generated Service numbers
+// them (the order of proto/exomap/v1/session_service.proto). MarkMethodStreamed swaps its
+// handler for one that reads bytes; gRPC then treats it as a bidi stream, which for the sync
+// server differs from a client stream only in how many messages may go each way.
+constexpr int kUploadSessionMethod = 0;
+
+SessionServiceImpl::SessionServiceImpl(ServiceContext& ctx) : ctx_(ctx) {
+  MarkMethodStreamed(
+      kUploadSessionMethod,
+      new grpc::internal::ClientStreamingHandler<SessionServiceImpl, grpc::ByteBuffer,
+                                                 v1::UploadSessionResponse>(
+          [](SessionServiceImpl* service, grpc::ServerContext* rpc,
+             grpc::ServerReader<grpc::ByteBuffer>* reader, v1::UploadSessionResponse* response) {
+            return service->UploadSessionBytes(rpc, reader, response);
+          },
+          this));
+}
+
+grpc::Status SessionServiceImpl::UploadSessionBytes(grpc::ServerContext* rpc,
+                                                    grpc::ServerReader<grpc::ByteBuffer>* reader,
+                                                    v1::UploadSessionResponse* response) {
   return Guard(ctx_, rpc, Method(kSession, "UploadSession"),
                [&] { return HandleUploadSession(ctx_, rpc, reader, response); });
 }

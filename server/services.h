@@ -10,10 +10,13 @@ namespace exomap::server {
 
 class SessionServiceImpl final : public v1::SessionService::Service {
  public:
-  explicit SessionServiceImpl(ServiceContext& ctx) : ctx_(ctx) {}
-  grpc::Status UploadSession(grpc::ServerContext* rpc,
-                             grpc::ServerReader<v1::UploadSessionRequest>* reader,
-                             v1::UploadSessionResponse* response) override;
+  // Registers UploadSession to receive its messages as bytes (UploadSessionBytes).
+  explicit SessionServiceImpl(ServiceContext& ctx);
+  // UploadSession with the messages unparsed: the handler parses them, so that one that does
+  // not parse gets an error saying so (see HandleUploadSession).
+  grpc::Status UploadSessionBytes(grpc::ServerContext* rpc,
+                                  grpc::ServerReader<grpc::ByteBuffer>* reader,
+                                  v1::UploadSessionResponse* response);
   grpc::Status GetSession(grpc::ServerContext* rpc, const v1::GetSessionRequest* request,
                           v1::GetSessionResponse* response) override;
   grpc::Status WatchSession(grpc::ServerContext* rpc, const v1::WatchSessionRequest* request,

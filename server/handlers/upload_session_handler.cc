@@ -23,12 +23,38 @@ grpc::Status Invalid(const std::string& message) {
   return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message);
 }
 
+// The messages of an upload stream, parsed here so that bytes which are not an
+// UploadSessionRequest are told apart from the stream's end.
+class UploadStream {
+ public:
+  explicit UploadStream(grpc::ServerReader<grpc::ByteBuffer>* reader) : reader_(reader) {}
+
+  // The next message in `request`: OK; OK with *ended set when the client closed the
+  // stream (or it broke); INVALID_ARGUMENT naming the message when it does not parse.
+  grpc::Status Read(v1::UploadSessionRequest* request, bool* ended) {
+    grpc::ByteBuffer bytes;
+    *ended = !reader_->Read(&bytes);
+    if (*ended) return grpc::Status::OK;
+    const int64_t index = read_++;
+    if (grpc::SerializationTraits<v1::UploadSessionRequest>::Deserialize(&bytes, request).ok()) {
+      return grpc::Status::OK;
+    }
+    return Invalid((index == 0 ? std::string("the first message")
+                               : "message " + std::to_string(index)) +
+                   " of the upload could not be read (not a valid UploadSessionRequest?)");
+  }
+
+ private:
+  grpc::ServerReader<grpc::ByteBuffer>* reader_;
+  int64_t read_ = 0;
+};
+
 // Reads the stream's first message, which must be a valid header.
-grpc::Status ReadHeader(const ServiceContext& ctx,
-                        grpc::ServerReader<v1::UploadSessionRequest>* reader,
-                        core::Session* session) {
+grpc::Status ReadHeader(const ServiceContext& ctx, UploadStream* stream, core::Session* session) {
   v1::UploadSessionRequest request;
-  if (!reader->Read(&request)) return Invalid("upload stream is empty: send the header first");
+  bool ended = false;
+  if (grpc::Status s = stream->Read(&request, &ended); !s.ok()) return s;
+  if (ended) return Invalid("upload stream is empty: send the header first");
   if (!request.has_header()) {
     return Invalid("the first message of an upload must be the session header");
   }
@@ -44,14 +70,17 @@ grpc::Status ReadHeader(const ServiceContext& ctx,
 // Reads keyframes until the client closes the stream, validating each and handing its
 // colour image to the feature pool (when there is one).
 grpc::Status ReadKeyframes(const ServiceContext& ctx, grpc::ServerContext* rpc,
-                           grpc::ServerReader<v1::UploadSessionRequest>* reader,
-                           core::Session* session, PendingFeatures* features) {
+                           UploadStream* stream, core::Session* session,
+                           PendingFeatures* features) {
   std::unordered_set<int64_t> vertex_ids;
   for (const core::Vertex& v : session->header.vertices) vertex_ids.insert(v.id);
   std::unordered_set<int64_t> received;
   int64_t upload_bytes = 0;
   v1::UploadSessionRequest request;
-  while (reader->Read(&request)) {
+  while (true) {
+    bool ended = false;
+    if (grpc::Status s = stream->Read(&request, &ended); !s.ok()) return s;
+    if (ended) break;
     if (rpc->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "upload cancelled");
     if (request.has_header()) return Invalid("a second session header arrived after the first");
     if (!request.has_keyframe()) return Invalid("an upload message carries neither header nor keyframe");
@@ -109,15 +138,16 @@ void StoreFeatures(ServiceContext& ctx, const std::string& session_id, PendingFe
 }  // namespace
 
 grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
-                                 grpc::ServerReader<v1::UploadSessionRequest>* reader,
+                                 grpc::ServerReader<grpc::ByteBuffer>* reader,
                                  v1::UploadSessionResponse* response) {
   if (ctx.shutting_down) {
     return grpc::Status(grpc::StatusCode::UNAVAILABLE, "exomapd is shutting down; retry later");
   }
   core::Session session;
   PendingFeatures features;
-  grpc::Status status = ReadHeader(ctx, reader, &session);
-  if (status.ok()) status = ReadKeyframes(ctx, rpc, reader, &session, &features);
+  UploadStream stream(reader);
+  grpc::Status status = ReadHeader(ctx, &stream, &session);
+  if (status.ok()) status = ReadKeyframes(ctx, rpc, &stream, &session, &features);
   if (status.ok()) status = ToGrpcStatus(core::ValidateSession(session, ctx.config.upload_limits));
   if (status.ok() && rpc->IsCancelled()) {
     status = grpc::Status(grpc::StatusCode::CANCELLED, "upload cancelled");

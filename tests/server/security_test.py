@@ -508,6 +508,30 @@ class SecurityTest(unittest.TestCase):
         self.assertFalse([l for l in log.splitlines() if l.startswith("INJECTED")], log[-2000:])
         self.assertLess(len(log), 200000, "client strings are bounded in the log too")
 
+    def test_an_upload_message_that_does_not_parse_is_named_not_taken_for_the_end(self):
+        """Bytes that are not an UploadSessionRequest: gRPC's own reader would end the stream
+        silently ("upload stream is empty"); exomapd says the message could not be read."""
+        directory = os.path.join(self.tmp, "unparsable")
+        os.makedirs(directory)
+        daemon = Daemon(directory, "")
+        upload = self.by_path["/exomap.v1.SessionService/UploadSession"]
+        try:
+            with grpc.insecure_channel(daemon.address) as channel:
+                send = channel.stream_unary(upload.path, request_serializer=None,
+                                            response_deserializer=upload.response.FromString)
+                for garbage in (b"\xff\xff\xff\xff", b"\x0a\x05ab"):
+                    with self.assertRaises(grpc.RpcError) as raised:
+                        send(iter([garbage]), timeout=10)
+                    self.assertEqual(raised.exception.code(), grpc.StatusCode.INVALID_ARGUMENT)
+                    self.assertEqual(raised.exception.details(),
+                                     "the first message of the upload could not be read (not a "
+                                     "valid UploadSessionRequest?)")
+                with self.assertRaises(grpc.RpcError) as empty:
+                    send(iter([]), timeout=10)
+                self.assertIn("upload stream is empty", empty.exception.details())
+        finally:
+            daemon.stop()
+
     def test_client_certificates_are_required_and_cn_entries_give_roles(self):
         directory = os.path.join(self.tmp, "mtls")
         os.makedirs(directory)
