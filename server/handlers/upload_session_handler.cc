@@ -61,6 +61,7 @@ grpc::Status ReadHeader(const ServiceContext& ctx, UploadStream* stream, core::S
   core::StatusOr<core::SessionHeader> header = convert::FromProto(request.header());
   if (!header.ok()) return ToGrpcStatus(header.status());
   header->id = NormalizedSessionId(header->id);
+  session->header.id = header->id;  // names the upload in the log should the header be refused
   core::Status valid = core::ValidateSessionHeader(*header, ctx.config.upload_limits);
   if (!valid.ok()) return ToGrpcStatus(valid);
   session->header = std::move(header).value();
