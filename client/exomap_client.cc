@@ -76,7 +76,7 @@ std::unique_ptr<grpc::ClientContext> ExomapClient::MakeContext(std::chrono::seco
 
 core::StatusOr<UploadResult> ExomapClient::UploadBundle(const std::filesystem::path& dir,
                                                         const UploadProgress& progress) {
-  core::StatusOr<core::SessionHeader> header = ReadBundleHeader(dir);
+  core::StatusOr<core::SessionHeader> header = OpenBundle(dir);
   if (!header.ok()) return header.status();
   auto context = MakeContext(options_.upload_timeout);
   v1::UploadSessionResponse response;

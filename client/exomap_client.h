@@ -120,9 +120,11 @@ class ExomapClient {
   // Creates a client for a connection (TLS and token as it says); lazy as above.
   explicit ExomapClient(const Connection& connection, const ClientOptions& options = {});
 
-  // Reads the bundle in `dir` and uploads it, one keyframe in memory at a time. Each file is
-  // validated as it is read; on a bad one the upload is cancelled (the server stores
-  // nothing) and the local error, naming the file, is returned.
+  // Reads the bundle in `dir` and uploads it, one keyframe in memory at a time, refusing
+  // exactly the bundles ReadBundle (`exomap bundle validate`) refuses: the bundle is opened
+  // with OpenBundle before anything is sent, and each keyframe's files are validated as they
+  // are read; on a bad one the upload is cancelled (the server stores nothing). The error
+  // is the local one, naming the file.
   core::StatusOr<UploadResult> UploadBundle(const std::filesystem::path& dir,
                                             const UploadProgress& progress = {});
 

@@ -56,9 +56,31 @@ bool Expect(const std::string& text, size_t* pos, char c) {
 
 }  // namespace
 
+core::Status RefuseSymlinks(const std::filesystem::path& dir, const std::string& rel) {
+  std::filesystem::path at = dir;
+  std::filesystem::path inside;
+  for (const std::filesystem::path& part : std::filesystem::path(rel)) {
+    at /= part;
+    inside /= part;
+    std::error_code ec;
+    if (!std::filesystem::is_symlink(at, ec)) continue;
+    const std::filesystem::path target = std::filesystem::read_symlink(at, ec);
+    return core::InvalidArgument(inside.generic_string() + ": is a symbolic link (to " +
+                                 target.string() +
+                                 "); a bundle must hold its files itself, copy them in");
+  }
+  return core::Status::Ok();
+}
+
+bool BundleEntryExists(const std::filesystem::path& dir, const std::string& rel) {
+  std::error_code ec;
+  return std::filesystem::exists(std::filesystem::symlink_status(dir / rel, ec));
+}
+
 core::StatusOr<std::string> ReadBundleFile(const std::filesystem::path& dir,
                                            const std::string& rel) {
   const std::filesystem::path path = dir / rel;
+  EXOMAP_RETURN_IF_ERROR(RefuseSymlinks(dir, rel));
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return core::InvalidArgument(rel + ": missing");
   if (!std::filesystem::is_regular_file(path, ec)) {

@@ -19,8 +19,17 @@ inline constexpr char kBundleFormat[] = "exomap-bundle/1";
 inline constexpr int64_t kMaxFileBytes = int64_t{512} << 20;
 
 // Returns the bytes of dir/rel; errors name `rel` ("keyframes/3/depth.png: missing").
+// Refuses symbolic links as RefuseSymlinks does.
 core::StatusOr<std::string> ReadBundleFile(const std::filesystem::path& dir,
                                            const std::string& rel);
+
+// Ok unless dir/rel, or a folder between dir and it, is a symbolic link: a bundle holds its
+// files itself, so reading one never leaves the bundle. The error names the link in the
+// bundle and where it points ("keyframes/etc: is a symbolic link (to ../../etc); ...").
+core::Status RefuseSymlinks(const std::filesystem::path& dir, const std::string& rel);
+
+// True when dir/rel is there, a symbolic link (even one pointing nowhere) included.
+bool BundleEntryExists(const std::filesystem::path& dir, const std::string& rel);
 
 // Writes bytes to dir/rel, replacing any file there.
 core::Status WriteBundleFile(const std::filesystem::path& dir, const std::string& rel,

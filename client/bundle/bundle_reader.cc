@@ -67,7 +67,7 @@ Status ReadVertexAttributes(const std::filesystem::path& dir, std::vector<core::
   auto labels = internal::ParseLabelsCsv(*labels_text, ids);
   if (!labels.ok()) return labels.status();
   std::map<int64_t, double> times;
-  if (std::filesystem::exists(dir / "vertex_times.csv")) {
+  if (internal::BundleEntryExists(dir, "vertex_times.csv")) {
     StatusOr<std::string> times_text = internal::ReadBundleFile(dir, "vertex_times.csv");
     if (!times_text.ok()) return times_text.status();
     auto parsed = internal::ParseVertexTimesCsv(*times_text, ids);
@@ -94,16 +94,19 @@ Status WithKeyframePath(const Status& s, int64_t vertex_id) {
   return Status(s.code(), KeyframeDir(vertex_id) + "/cloud.ply: " + msg);
 }
 
-// Every entry of keyframes/ must be the folder of a vertex of the graph.
+// keyframes/ is a folder, not a symbolic link, and each entry of it is the folder of a
+// vertex of the graph, not a symbolic link either.
 Status CheckKeyframeFolders(const std::filesystem::path& dir, const core::SessionHeader& header) {
   std::set<std::string> expected;
   for (const core::Vertex& v : header.vertices) expected.insert(std::to_string(v.id));
+  EXOMAP_RETURN_IF_ERROR(internal::RefuseSymlinks(dir, "keyframes"));
   std::error_code ec;
   if (!std::filesystem::is_directory(dir / "keyframes", ec)) {
     return InvalidArgument("keyframes/: missing");
   }
   for (const auto& entry : std::filesystem::directory_iterator(dir / "keyframes", ec)) {
     std::string name = entry.path().filename().string();
+    EXOMAP_RETURN_IF_ERROR(internal::RefuseSymlinks(dir, "keyframes/" + name));
     if (name.empty() || name[0] == '.') continue;
     if (!expected.count(name)) {
       return InvalidArgument("keyframes/" + name + ": not the folder of a vertex in graph.g2o");
@@ -116,8 +119,12 @@ Status CheckKeyframeFolders(const std::filesystem::path& dir, const core::Sessio
 }  // namespace
 
 StatusOr<core::CameraCalibration> ReadCameraFile(const std::filesystem::path& session_yaml) {
+  // A file named on the command line may be a link; only links inside a bundle are refused.
+  std::error_code ec;
+  std::filesystem::path file = std::filesystem::canonical(session_yaml, ec);
+  if (ec) file = session_yaml;
   StatusOr<std::string> yaml =
-      internal::ReadBundleFile(session_yaml.parent_path(), session_yaml.filename().string());
+      internal::ReadBundleFile(file.parent_path(), file.filename().string());
   if (!yaml.ok()) return yaml.status();
   core::SessionHeader header;
   Status parsed = internal::ParseSessionYaml(*yaml, &header);
@@ -149,6 +156,13 @@ StatusOr<core::SessionHeader> ReadBundleHeader(const std::filesystem::path& dir)
   return header;
 }
 
+StatusOr<core::SessionHeader> OpenBundle(const std::filesystem::path& dir) {
+  StatusOr<core::SessionHeader> header = ReadBundleHeader(dir);
+  if (!header.ok()) return header.status();
+  EXOMAP_RETURN_IF_ERROR(CheckKeyframeFolders(dir, *header));
+  return header;
+}
+
 StatusOr<core::Keyframe> ReadBundleKeyframe(const std::filesystem::path& dir,
                                             const core::SessionHeader& header, int64_t vertex_id) {
   bool known = false;
@@ -164,7 +178,7 @@ StatusOr<core::Keyframe> ReadBundleKeyframe(const std::filesystem::path& dir,
     if (!bytes.ok()) return bytes.status();
     *out = std::move(*bytes);
   }
-  if (std::filesystem::exists(dir / (kdir + "right.png"))) {
+  if (internal::BundleEntryExists(dir, kdir + "right.png")) {
     StatusOr<std::string> bytes = internal::ReadBundleFile(dir, kdir + "right.png");
     if (!bytes.ok()) return bytes.status();
     keyframe.right_png = std::move(*bytes);
@@ -180,9 +194,8 @@ StatusOr<core::Keyframe> ReadBundleKeyframe(const std::filesystem::path& dir,
 }
 
 StatusOr<core::Session> ReadBundle(const std::filesystem::path& dir) {
-  StatusOr<core::SessionHeader> header = ReadBundleHeader(dir);
+  StatusOr<core::SessionHeader> header = OpenBundle(dir);
   if (!header.ok()) return header.status();
-  EXOMAP_RETURN_IF_ERROR(CheckKeyframeFolders(dir, *header));
   core::Session session;
   session.header = std::move(*header);
   session.keyframes.reserve(session.header.vertices.size());

@@ -8,6 +8,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <nlohmann/json.hpp>
 
@@ -207,6 +208,62 @@ TEST_F(CliToolsTest, ExportGraphWritesG2oThatAnotherReaderLoadsWithTheReportedCo
   }
   EXPECT_EQ(poses, vertices);
   EXPECT_THAT(exported.out, HasSubstr(std::to_string(vertices) + " vertices"));
+}
+
+// The ids of the stored sessions, in upload order.
+std::vector<std::string> StoredIds(const CommandResult& list) {
+  EXPECT_EQ(list.exit_code, 0) << list.err;
+  std::vector<std::string> ids;
+  if (list.exit_code != 0) return ids;
+  const json listed = json::parse(list.out);
+  for (const json& s : listed["sessions"]) ids.push_back(s["id"]);
+  return ids;
+}
+
+// `exomap upload` refuses exactly the bundles `exomap bundle validate` refuses, with the same
+// one line, and the daemon stores nothing of them: a keyframe folder of no vertex, symbolic
+// links (out of the bundle, or in place of a keyframe's file), and a broken last keyframe
+// (found while the upload streams).
+TEST_F(CliToolsTest, UploadRefusesWhatBundleValidateRefusesAndStoresNothing) {
+  namespace fs = std::filesystem;
+  const std::string stored = Upload(Bundle("stored"));
+  ASSERT_FALSE(stored.empty());
+  struct Case {
+    std::string name;
+    std::function<void(const fs::path&)> edit;
+    std::string expected;
+  };
+  const std::vector<Case> cases = {
+      {"extra", [](const fs::path& d) { fs::create_directories(d / "keyframes/99"); },
+       "exomap: invalid argument: keyframes/99: not the folder of a vertex in graph.g2o\n"},
+      {"etc",
+       [](const fs::path& d) {
+         fs::create_directory_symlink("../../../../../etc", d / "keyframes/etc");
+       },
+       "exomap: invalid argument: keyframes/etc: is a symbolic link (to ../../../../../etc)"},
+      {"linked_cloud",
+       [](const fs::path& d) {
+         fs::rename(d / "keyframes/1/cloud.ply", d.string() + ".ply");
+         fs::create_symlink(d.string() + ".ply", d / "keyframes/1/cloud.ply");
+       },
+       "exomap: invalid argument: keyframes/1/cloud.ply: is a symbolic link"},
+      {"truncated_last",
+       [](const fs::path& d) { fs::resize_file(d / "keyframes/4/cloud.ply", 200); },
+       "exomap: invalid argument: keyframes/4/cloud.ply: truncated"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = Bundle(c.name);
+    c.edit(dir);
+    CommandResult validated = Cli({"bundle", "validate", dir.string()});
+    CommandResult uploaded = Cli({"upload", dir.string()});
+    EXPECT_EQ(validated.exit_code, 1);
+    EXPECT_THAT(validated.err, HasSubstr(c.expected));
+    EXPECT_EQ(uploaded.exit_code, validated.exit_code);
+    EXPECT_EQ(uploaded.err, validated.err);
+    EXPECT_EQ(uploaded.out, "");
+  }
+  EXPECT_EQ(StoredIds(Cli({"sessions", "list", "--json"})), std::vector<std::string>{stored});
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <functional>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <set>
 #include <sstream>
 
 #include "client/bundle/synthetic_bundle.h"
@@ -298,6 +299,40 @@ std::vector<Malformed> MalformedCases() {
       {"extra keyframe folder",
        [](auto d) { fs::create_directories(d / "keyframes/17"); },
        {"keyframes/17: not the folder of a vertex in graph.g2o"}},
+      // Symbolic links: a bundle holds its files itself, so that reading it never leaves it.
+      {"link out of keyframes/",
+       [](auto d) { fs::create_directory_symlink("../../../../../etc", d / "keyframes/etc"); },
+       {"keyframes/etc: is a symbolic link (to ../../../../../etc)"}},
+      {"keyframe folder that is a link",
+       [](auto d) {
+         fs::rename(d / "keyframes/2", d.parent_path() / (d.filename().string() + "_kf2"));
+         fs::create_directory_symlink(d.parent_path() / (d.filename().string() + "_kf2"),
+                                      d / "keyframes/2");
+       },
+       {"keyframes/2: is a symbolic link"}},
+      {"keyframes/ a link",
+       [](auto d) {
+         fs::rename(d / "keyframes", d.parent_path() / (d.filename().string() + "_kfs"));
+         fs::create_directory_symlink(d.parent_path() / (d.filename().string() + "_kfs"),
+                                      d / "keyframes");
+       },
+       {"keyframes: is a symbolic link"}},
+      {"cloud that is a link",
+       [](auto d) {
+         fs::rename(d / "keyframes/1/cloud.ply", d.parent_path() / (d.filename().string() + ".ply"));
+         fs::create_symlink(d.parent_path() / (d.filename().string() + ".ply"),
+                            d / "keyframes/1/cloud.ply");
+       },
+       {"keyframes/1/cloud.ply: is a symbolic link"}},
+      {"labels.csv that is a link",
+       [](auto d) {
+         fs::rename(d / "labels.csv", d / "labels_elsewhere.csv");
+         fs::create_symlink("labels_elsewhere.csv", d / "labels.csv");
+       },
+       {"labels.csv: is a symbolic link (to labels_elsewhere.csv)"}},
+      {"right.png a link to nothing",
+       [](auto d) { fs::create_symlink("/nonexistent/right.png", d / "keyframes/0/right.png"); },
+       {"keyframes/0/right.png: is a symbolic link (to /nonexistent/right.png)"}},
       {"bad labels row",
        [](auto d) { SetLine(d / "labels.csv", 4, "2;office"); },
        {"labels.csv:4: malformed row '2;office'"}},
@@ -373,7 +408,33 @@ TEST_F(BundleTest, MalformedBundlesNameFileAndLine) {
     EXPECT_EQ(read.status().code(), c.code) << read.status().ToString();
     for (const std::string& e : c.expected) EXPECT_THAT(read.status().message(), HasSubstr(e));
   }
-  EXPECT_GE(n, 30);
+  EXPECT_GE(n, 36);
+}
+
+// What OpenBundle refuses is what ReadBundle refuses before reading any keyframe: the
+// uploader, which opens a bundle with OpenBundle, sends nothing for these.
+TEST_F(BundleTest, OpenBundleRefusesTheLayoutReadBundleRefuses) {
+  const fs::path reference = WriteSynthetic("reference");
+  ASSERT_TRUE(OpenBundle(reference).ok());
+  std::set<std::string> refused_on_open;
+  int n = 0;
+  for (const Malformed& c : MalformedCases()) {
+    const fs::path dir = root_ / ("case" + std::to_string(n++));
+    fs::copy(reference, dir, fs::copy_options::recursive);
+    c.edit(dir);
+    core::StatusOr<core::SessionHeader> opened = OpenBundle(dir);
+    if (opened.ok()) continue;  // a keyframe's file: found as the keyframe is read
+    SCOPED_TRACE(c.name);
+    refused_on_open.insert(c.name);
+    core::StatusOr<core::Session> read = ReadBundle(dir);
+    ASSERT_FALSE(read.ok());
+    EXPECT_EQ(opened.status().ToString(), read.status().ToString());
+  }
+  for (const char* layout : {"link out of keyframes/", "keyframe folder that is a link",
+                             "keyframes/ a link", "extra keyframe folder",
+                             "labels.csv that is a link"}) {
+    EXPECT_EQ(refused_on_open.count(layout), 1u) << layout;
+  }
 }
 
 }  // namespace
