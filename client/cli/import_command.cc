@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "client/bundle/bundle.h"
+#include "client/cli/cli_errors.h"
 #include "import/importers.h"
 
 namespace exomap::client {
@@ -22,27 +23,39 @@ struct ImportArgs {
   import::FramesOptions frames_source;
 };
 
-int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << status.ToString() << "\n";
-  return 1;
-}
-
-// Parses FIRST:LAST (1-based, inclusive; LAST may be empty for "to the end").
+// Parses FIRST:LAST (1-based, inclusive; LAST may be empty for "to the end") into
+// o->first_frame and o->last_frame; the error says what is wrong with `text`.
 core::Status ParseFrames(const std::string& text, import::ImportOptions* o) {
   if (text.empty()) return core::Status::Ok();
   const size_t colon = text.find(':');
   try {
     if (colon == std::string::npos) throw std::invalid_argument("no colon");
-    o->first_frame = std::stoi(text.substr(0, colon));
-    const std::string last = text.substr(colon + 1);
-    o->last_frame = last.empty() ? 0 : std::stoi(last);
+    size_t used = 0;
+    const std::string first = text.substr(0, colon), last = text.substr(colon + 1);
+    o->first_frame = std::stoi(first, &used);
+    if (used != first.size()) throw std::invalid_argument("not a number");
+    o->last_frame = 0;
+    if (!last.empty()) o->last_frame = std::stoi(last, &used);
+    if (!last.empty() && used != last.size()) throw std::invalid_argument("not a number");
   } catch (const std::exception&) {
-    return core::InvalidArgument("--frames " + text + ": expected FIRST:LAST, e.g. 1:300");
+    return core::InvalidArgument("must be FIRST:LAST, e.g. 1:300; got '" + text + "'");
   }
   if (o->first_frame < 1 || (o->last_frame != 0 && o->last_frame < o->first_frame)) {
-    return core::InvalidArgument("--frames " + text + ": need 1 <= FIRST <= LAST");
+    return core::InvalidArgument("needs 1 <= FIRST <= LAST; got '" + text + "'");
   }
   return core::Status::Ok();
+}
+
+// Checks --frames while the command line is parsed, so that a bad range is a usage error:
+// "--frames: must be FIRST:LAST, e.g. 1:300; got 'bad'".
+CLI::Validator FrameRange() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        import::ImportOptions scratch;
+        core::Status parsed = ParseFrames(text, &scratch);
+        return parsed.ok() ? "" : parsed.message();
+      },
+      "FIRST:LAST", "FrameRange");
 }
 
 void AddCommonOptions(CLI::App* cmd, ImportArgs* a) {
@@ -50,7 +63,8 @@ void AddCommonOptions(CLI::App* cmd, ImportArgs* a) {
   cmd->add_option("--out", a->out, "bundle directory to write (new or empty)")->required();
   cmd->add_option("--name", o.name, "session name (default: the source's name)");
   cmd->add_option("--labels", o.labels_csv, "CSV of start,end,label time ranges (seconds)");
-  cmd->add_option("--frames", a->frames, "FIRST:LAST source frames to use, 1-based inclusive");
+  cmd->add_option("--frames", a->frames, "FIRST:LAST source frames to use, 1-based inclusive")
+      ->check(FrameRange());
   cmd->add_option("--keyframe-distance", o.keyframes.distance, "metres travelled between keyframes")
       ->capture_default_str();
   cmd->add_option("--keyframe-rotation", o.keyframes.rotation_deg,
@@ -70,9 +84,10 @@ void AddCommonOptions(CLI::App* cmd, ImportArgs* a) {
       ->capture_default_str();
 }
 
+// Runs one import; --frames was checked when parsed (FrameRange).
 int Run(ImportArgs& a, const std::function<core::StatusOr<core::Session>()>& import) {
   core::Status frames = ParseFrames(a.frames, &a.options);
-  if (!frames.ok()) return Fail(frames);
+  if (!frames.ok()) return UsageError("--frames: " + frames.message());
   const bool tty = isatty(fileno(stderr));
   a.options.log = [](const std::string& line) { std::cerr << line << "\n"; };
   int last_shown = -1;

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "client/cli/cli_errors.h"
@@ -20,15 +21,26 @@ struct PlanArgs {
   bool json = false;
 };
 
-// Parses "X,Y" (metres).
-core::StatusOr<Eigen::Vector2d> ParsePoint(const std::string& flag, const std::string& text) {
+// Parses "X,Y" (metres): two finite numbers and a comma; nullopt otherwise.
+std::optional<Eigen::Vector2d> ParsePoint(const std::string& text) {
   std::istringstream in(text);
   Eigen::Vector2d p;
   char comma = 0;
   if (!(in >> p.x() >> comma >> p.y()) || comma != ',' || in.peek() != EOF || !p.allFinite()) {
-    return core::InvalidArgument(flag + " must be X,Y in metres, e.g. 1.5,-2; got '" + text + "'");
+    return std::nullopt;
   }
   return p;
+}
+
+// Checks a point argument while the command line is parsed, so that a bad one is a usage
+// error: "--from: must be X,Y in metres, e.g. 1.5,-2; got 'bad'".
+CLI::Validator MapPoint() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        if (ParsePoint(text)) return "";
+        return "must be X,Y in metres, e.g. 1.5,-2; got '" + text + "'";
+      },
+      "X,Y", "MapPoint");
 }
 
 nlohmann::json ToJson(const PlanResult& plan) {
@@ -72,17 +84,13 @@ core::Status WritePlanPng(NavigationClient& client, const PlanResult& plan, cons
   return core::terrain::WriteTerrainPng(terrain->map, {}, path, file);
 }
 
+// `args` were checked when parsed (MapPoint), so their points parse.
 int RunPlan(const PlanArgs& args, const Connection& server) {
-  core::StatusOr<Eigen::Vector2d> start = ParsePoint("--from", args.from);
-  if (!start.ok()) return Fail(start.status());
+  const Eigen::Vector2d start = ParsePoint(args.from).value();
   PlanGoal goal = PlanGoal::Label(args.to_label);
-  if (!args.to.empty()) {
-    core::StatusOr<Eigen::Vector2d> point = ParsePoint("--to", args.to);
-    if (!point.ok()) return Fail(point.status());
-    goal = PlanGoal::Point(*point);
-  }
+  if (!args.to.empty()) goal = PlanGoal::Point(ParsePoint(args.to).value());
   NavigationClient client(server);
-  core::StatusOr<PlanResult> plan = client.PlanTo(*start, goal);
+  core::StatusOr<PlanResult> plan = client.PlanTo(start, goal);
   if (!plan.ok()) return Fail(plan.status());
   if (args.json) {
     std::cout << ToJson(*plan).dump(2) << "\n";
@@ -102,8 +110,11 @@ int RunPlan(const PlanArgs& args, const Connection& server) {
 void AddPlanCommand(CLI::App& app, const Connection* server, std::function<int()>* action) {
   auto args = std::make_shared<PlanArgs>();
   auto* plan = app.add_subcommand("plan", "Plan a path on the map (PlanPath)");
-  plan->add_option("--from", args->from, "start X,Y in the map frame (metres)")->required();
-  auto* to = plan->add_option("--to", args->to, "goal X,Y in the map frame (metres)");
+  plan->add_option("--from", args->from, "start X,Y in the map frame (metres)")
+      ->required()
+      ->check(MapPoint());
+  auto* to =
+      plan->add_option("--to", args->to, "goal X,Y in the map frame (metres)")->check(MapPoint());
   auto* label = plan->add_option("--to-label", args->to_label, "goal place label, e.g. office");
   to->excludes(label);
   label->excludes(to);

@@ -74,6 +74,19 @@ TEST_F(CliUsageTest, UsageErrorsExitWithTwoAndOneLineSayingWhatToType) {
       {"exomap", {"changes", "x", "--out", out_dir}, "takes a map version number ≥ 0 (0: the head)"},
       {"exomap", {"export", "cloud", "m.ply", "--version", "99999999999999999999"},
        "takes a map version number ≥ 0"},
+      // Points and frame ranges, checked while the command line is parsed.
+      {"exomap", {"plan", "--from", "bad", "--to", "1,2"},
+       "--from: must be X,Y in metres, e.g. 1.5,-2; got 'bad' (see `exomap plan --help`)"},
+      {"exomap", {"plan", "--from", "0,0", "--to", "1;2"}, "--to: must be X,Y in metres"},
+      {"exomap",
+       {"bundle", "import", "tum-rgbd", out_dir, "--trajectory", "t.txt", "--out", "o",
+        "--frames", "bad"},
+       "--frames: must be FIRST:LAST, e.g. 1:300; got 'bad' (see `exomap bundle import "
+       "tum-rgbd --help`)"},
+      {"exomap",
+       {"bundle", "import", "euroc", out_dir, "--trajectory", "t.txt", "--out", "o", "--frames",
+        "5:2"},
+       "--frames: needs 1 <= FIRST <= LAST; got '5:2'"},
       // Export to a directory.
       {"exomap", {"export", "cloud", out_dir},
        out_dir + " is a directory; give the file to write, e.g. " + out_dir + "/map.ply"},
