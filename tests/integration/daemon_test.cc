@@ -7,11 +7,14 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <nlohmann/json.hpp>
 
 #include "client/exomap_client.h"
+#include "client/navigation_client.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/integration/daemon_process.h"
 
@@ -209,6 +212,36 @@ TEST_F(DaemonTest, ReflectionListsTheServices) {
   EXPECT_THAT(names, ::testing::IsSupersetOf({"exomap.v1.SessionService", "exomap.v1.AdminService",
                                               "grpc.health.v1.Health"}));
   EXPECT_TRUE(stream->Finish().ok());
+}
+
+// GetElevationMap turns any region into cells without overflow: one of ±1e9 m (2e10 cells,
+// more than an int holds) is the whole map, one beside the map overlaps nothing, and NaN or
+// infinite corners are refused.
+TEST_F(DaemonTest, ElevationRegionsOfAnySizeAreClampedToTheMap) {
+  ASSERT_EQ(Cli({"upload", bundle_.string(), "--wait"}).exit_code, 0);
+  client::ExomapClient exomap(daemon_.address());
+  client::NavigationClient navigation(exomap.channel());
+  auto whole = navigation.GetElevationMap();
+  ASSERT_TRUE(whole.ok()) << whole.status().ToString();
+  ASSERT_GT(whole->map.grid.cell_count(), 0);
+
+  auto huge = navigation.GetElevationMap(client::Region{{-1e9, -1e9}, {1e9, 1e9}});
+  ASSERT_TRUE(huge.ok()) << huge.status().ToString();
+  EXPECT_EQ(huge->map.grid, whole->map.grid);
+
+  auto beside = navigation.GetElevationMap(client::Region{{1e9, 1e9}, {2e9, 2e9}});
+  ASSERT_FALSE(beside.ok());
+  EXPECT_EQ(beside.status().code(), core::StatusCode::kInvalidArgument);
+  EXPECT_THAT(beside.status().message(), HasSubstr("does not overlap the elevation map"));
+
+  const double inf = std::numeric_limits<double>::infinity();
+  for (const client::Region& bad : {client::Region{{std::nan(""), 0}, {1, 1}},
+                                    client::Region{{-inf, -inf}, {inf, inf}}}) {
+    auto refused = navigation.GetElevationMap(bad);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_EQ(refused.status().code(), core::StatusCode::kInvalidArgument);
+    EXPECT_THAT(refused.status().message(), HasSubstr("region corners must be finite numbers"));
+  }
 }
 
 TEST_F(DaemonTest, CliReportsAnUnreachableServer) {
