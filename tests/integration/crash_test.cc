@@ -192,13 +192,22 @@ TEST(CrashTest, AcknowledgedUploadsSurviveKillsAtRandomMoments) {
   }
   EXPECT_GE(acknowledged.size(), 6u) << "every round should have stored a session";
 
-  // Merges cut off by the kills are redone at the next start: every session ends merged.
+  // Merges cut off by the kills are redone at the next start: every session ends merged,
+  // or, when the kills cut its merge off 3 times in a row (the bound that keeps a session
+  // whose merge crashes exomapd from crashing it at every start), rejected saying so, and
+  // then merged by a RemergeSession.
   DaemonProcess daemon;
   ASSERT_TRUE(daemon.Start(store)) << daemon.error();
   client::ExomapClient client(daemon.address());
   for (const std::string& id : acknowledged) {
     auto last = client.WatchSession(id, {}, std::chrono::seconds(300));
     ASSERT_TRUE(last.ok()) << id << ": " << last.status().ToString();
+    if (last->state == core::SessionState::kRejected) {
+      EXPECT_THAT(last->reason, ::testing::HasSubstr("cut off 3 times in a row")) << id;
+      ASSERT_TRUE(client.RemergeSession(id).ok()) << id;
+      last = client.WatchSession(id, {}, std::chrono::seconds(300));
+      ASSERT_TRUE(last.ok()) << id << ": " << last.status().ToString();
+    }
     EXPECT_EQ(last->state, core::SessionState::kMerged) << id << ": " << last->reason;
   }
 }
