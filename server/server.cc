@@ -21,6 +21,9 @@
 namespace exomap::server {
 namespace {
 
+// A session whose merge was cut off this many starts in a row is not tried again.
+constexpr int64_t kMaxInterruptedMerges = 3;
+
 core::Status EnsureParentDirectory(const std::string& path) {
   std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (parent.empty()) return core::Status::Ok();
@@ -130,9 +133,6 @@ core::Status ExomapServer::ReloadTokens() {
   }
   return reloaded;
 }
-
-// A session whose merge was cut off this many starts in a row is not tried again.
-constexpr int64_t kMaxInterruptedMerges = 3;
 
 core::Status ExomapServer::RecoverInterruptedMerges() {
   core::StatusOr<std::vector<storage::InterruptedMerge>> recovered =
