@@ -122,10 +122,13 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
                                                    const LocalizeOptions& options,
                                                    int* candidates) {
   std::vector<PoseHypothesis> out;
-  // SIFT extraction is the longest step (about 100 ms for 640x480): it runs on its own
-  // thread while recognition finds the candidates and their blobs are loaded.
-  auto sift_future = std::async(std::launch::async,
-                                [&] { return registration::ExtractSift(query.grey, options.sift); });
+  // SIFT of the query runs on its own thread while recognition finds the candidates and the
+  // workers load them (a feature blob and a depth PNG each); each worker then registers its
+  // candidate once the query's features are there.
+  std::shared_future<StatusOr<registration::ImageFeatures>> sift_future =
+      std::async(std::launch::async,
+                 [&] { return registration::ExtractSift(query.grey, options.sift); })
+          .share();
   auto orb = recognition::ExtractOrb(query.grey, options.orb);
   if (!orb.ok()) return orb.status();
   if (orb->descriptors.empty()) return out;
@@ -135,33 +138,28 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
   if (!places.ok()) return places.status();
   if (places->empty()) return out;
   *candidates += static_cast<int>(places->size());
-  std::vector<std::optional<merge::RegistrationKeyframe>> loaded(places->size());
-  for (size_t i = 0; i < places->size(); ++i) {
-    const MapVertexKey& key = (*places)[i];
-    const auto camera = index.cameras.find(key.first);
-    if (camera == index.cameras.end()) continue;
-    merge::RegistrationKeyframe candidate;
-    auto found =
-        merge::LoadRegistrationKeyframe(store, key.first, key.second, camera->second, &candidate);
-    if (!found.ok()) return found.status();
-    if (*found) loaded[i] = std::move(candidate);
-  }
-  auto sift = sift_future.get();
-  if (!sift.ok()) return sift.status();
   const PinholeCamera query_camera = PinholeCamera::FromCalibration(query.camera);
 
   std::vector<std::optional<PoseHypothesis>> found(places->size());
   EXOMAP_RETURN_IF_ERROR(ParallelFor(places->size(), options.workers, [&](size_t i) -> Status {
-    if (!loaded[i]) return Status::Ok();
+    const MapVertexKey& key = (*places)[i];
+    const auto camera = index.cameras.find(key.first);
+    if (camera == index.cameras.end()) return Status::Ok();
+    merge::RegistrationKeyframe candidate;
+    auto loaded =
+        merge::LoadRegistrationKeyframe(store, key.first, key.second, camera->second, &candidate);
+    if (!loaded.ok()) return loaded.status();
+    if (!*loaded) return Status::Ok();
+    const StatusOr<registration::ImageFeatures>& sift = sift_future.get();
+    if (!sift.ok()) return sift.status();
     const registration::RegistrationResult r =
-        registration::Register(*sift, query_camera, loaded[i]->features, loaded[i]->depth,
-                               loaded[i]->camera, options.registration);
-    if (r.ok()) {
-      const MapVertexKey& key = (*places)[i];
-      found[i] = ToHypothesis(r, key, state.poses.at(key), query, query_index, options);
-    }
+        registration::Register(*sift, query_camera, candidate.features, candidate.depth,
+                               candidate.camera, options.registration);
+    if (r.ok()) found[i] = ToHypothesis(r, key, state.poses.at(key), query, query_index, options);
     return Status::Ok();
   }));
+  // A query whose SIFT failed fails, whether or not a candidate was registered.
+  if (!sift_future.get().ok()) return sift_future.get().status();
   for (auto& h : found) {
     if (h) out.push_back(std::move(*h));
   }

@@ -45,10 +45,19 @@ struct QueryKeyframe {
   Eigen::Isometry3d T_odom_base = Eigen::Isometry3d::Identity();
 };
 
+// The SIFT options of a query keyframe: the merge's, without the doubled first octave.
+inline registration::SiftOptions QuerySiftOptions() {
+  registration::SiftOptions options;
+  options.upsample_first_octave = false;
+  return options;
+}
+
 // How queries are answered. The defaults keep wrong answers rare (docs/localization.md).
 struct LocalizeOptions {
   recognition::OrbOptions orb;
-  registration::SiftOptions sift;
+  // A query's SIFT skips OpenCV's doubled first octave: about 4x faster (the longest step
+  // of a query), still matched against the map's full-scale features (docs/localization.md).
+  registration::SiftOptions sift = QuerySiftOptions();
   registration::RegistrationOptions registration;
   int top_k = 5;              // BoW candidates registered per query keyframe
   float min_bow_score = 0;    // candidates below are not registered

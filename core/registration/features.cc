@@ -38,6 +38,15 @@ float GetF32(const char* p) {
   return f;
 }
 
+// Moves keypoints found in a cv::pyrDown'd image to the full image: pyrDown's pixel i is the
+// Gaussian-weighted mean centred on the full image's pixel 2i.
+void ScaleToFullImage(std::vector<cv::KeyPoint>* keypoints) {
+  for (cv::KeyPoint& k : *keypoints) {
+    k.pt *= 2.0f;
+    k.size *= 2.0f;
+  }
+}
+
 }  // namespace
 
 bool SiftOptions::IsValid(std::string* error) const {
@@ -69,7 +78,14 @@ StatusOr<ImageFeatures> ExtractSift(const cv::Mat& image, const SiftOptions& opt
     cv::Ptr<cv::SIFT> sift =
         cv::SIFT::create(options.max_features, options.octave_layers, options.contrast_threshold,
                          options.edge_threshold, options.sigma);
-    sift->detectAndCompute(grey, cv::noArray(), features.keypoints, features.descriptors);
+    if (options.upsample_first_octave) {
+      sift->detectAndCompute(grey, cv::noArray(), features.keypoints, features.descriptors);
+    } else {
+      cv::Mat half;
+      cv::pyrDown(grey, half);
+      sift->detectAndCompute(half, cv::noArray(), features.keypoints, features.descriptors);
+      ScaleToFullImage(&features.keypoints);
+    }
   } catch (const cv::Exception& e) {
     return Internal(std::string("SIFT extraction failed in OpenCV: ") + e.what());
   }

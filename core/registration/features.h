@@ -16,6 +16,12 @@ struct SiftOptions {
   double contrast_threshold = 0.04;  // lower finds more, weaker keypoints
   double edge_threshold = 10.0;      // higher keeps more edge-like keypoints
   double sigma = 1.6;                // blur of the first octave
+  // OpenCV 4.6 always doubles the image before its first octave (Lowe's octave -1), which
+  // is three quarters of SIFT's time. false starts at the image's own resolution instead:
+  // the image is halved, extracted (OpenCV doubles it back) and the keypoints scaled to the
+  // full image. About 4x faster, with about half the keypoints and none of the finest scale;
+  // for queries matched against full-scale map features, not for the map's own.
+  bool upsample_first_octave = true;
 
   // Returns true when the options are usable; otherwise fills *error.
   bool IsValid(std::string* error) const;

@@ -193,7 +193,8 @@ Tally RunTracking(exomap::client::LocalizationClient& client, const std::vector<
 }
 
 // The baseline: recognition + registration of the same keyframes in process, as the merge
-// registers each of a session's keyframes (no gRPC, no image transfer, no fusion).
+// registers each of a session's keyframes (the merge's full-scale SIFT; no gRPC, no image
+// transfer, no fusion).
 void RunBaseline(const std::string& store_path, const std::vector<Query>& queries) {
   auto store = exomap::storage::SqliteStore::Open(store_path);
   if (!store.ok()) Die(store.status().ToString());
@@ -222,8 +223,10 @@ void RunBaseline(const std::string& store_path, const std::vector<Query>& querie
     cv::Mat buffer(1, static_cast<int>(k->color_png.size()), CV_8UC1, k->color_png.data());
     query.grey = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
     int candidates = 0;
-    auto h = exomap::core::localization::HypothesesOf(query, 0, index, *head, **store, {},
-                                                      &candidates);
+    exomap::core::localization::LocalizeOptions as_the_merge;
+    as_the_merge.sift = exomap::core::registration::SiftOptions{};
+    auto h = exomap::core::localization::HypothesesOf(query, 0, index, *head, **store,
+                                                      as_the_merge, &candidates);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
     if (!h.ok()) Die(h.status().ToString());
   }

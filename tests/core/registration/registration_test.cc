@@ -67,6 +67,28 @@ TEST(RegistrationTest, RecoversKnownPoseOfTexturedPlane) {
   EXPECT_TRUE(IsSymmetricPositiveDefinite(r.covariance_base));
 }
 
+// A query extracted without SIFT's doubled first octave (as Localize does) is matched
+// against the map's full-scale features: its keypoints must be in full-image pixels.
+TEST(RegistrationTest, QueryWithoutUpsampledOctaveRecoversKnownPose) {
+  const Scene scene = MakeScene(1);
+  const Eigen::Isometry3d truth = MakePose({0.30, -0.10, 0.20}, {0.2, 1.0, 0.1}, 8.0);
+  SiftOptions query_options;
+  query_options.upsample_first_octave = false;
+  const ImageFeatures query = ViewFeatures(scene, truth, query_options);
+  const ImageFeatures full = ViewFeatures(scene, truth);
+  EXPECT_EQ(query.image_width, full.image_width);
+  EXPECT_LT(query.size(), full.size());
+  const RegistrationResult r = Register(query, scene.cam, scene.features, scene.depth, scene.cam);
+  ASSERT_TRUE(r.ok()) << r.status.ToString();
+  const auto [dt, dr] = PoseError(truth, r.T_candidate_query);
+  std::printf("query without the doubled octave: %zu of %zu keypoints, %d inliers, error "
+              "%.2f mm / %.3f deg\n",
+              query.size(), full.size(), r.inliers, dt * 1000, dr);
+  EXPECT_LT(dt, 0.01);
+  EXPECT_LT(dr, 0.5);
+  EXPECT_LT(r.diagnostics.rms_reprojection_px, 1.0);
+}
+
 TEST(RegistrationTest, BaseFramePoseUsesCameraMountings) {
   Scene scene = MakeScene(2);
   const Eigen::Isometry3d truth = MakePose({-0.20, 0.05, 0.15}, {1.0, 0.3, 0.0}, 6.0);
