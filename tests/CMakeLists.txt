@@ -15,33 +15,41 @@ include(GoogleTest)
 set(EXOMAP_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data")
 file(WRITE "${CMAKE_BINARY_DIR}/tests/data_dir.txt" "${EXOMAP_TEST_DATA_DIR}\n")
 
+# One main for every test executable (tests/gtest_main.cc): a test that skipped itself exits
+# 77, any failure 1. ctest's own "[  SKIPPED ]" pattern is replaced by a text no test prints,
+# because GoogleTest prints that line for the tests of a failed SetUpTestSuite as well.
+add_library(exomap_gtest_main STATIC gtest_main.cc)
+target_link_libraries(exomap_gtest_main PUBLIC GTest::gtest)
+set(EXOMAP_GTEST_PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77
+  SKIP_REGULAR_EXPRESSION "exomap: exit code 77, not this text, marks a skipped test")
+
 function(exomap_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;DATA_TESTS;FIXTURE_BAG_TESTS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock exomap_gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
     EXOMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EXOMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
   set(labelled ${T_DATA_TESTS} ${T_FIXTURE_BAG_TESTS})
   if(NOT labelled)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${EXOMAP_GTEST_PROPERTIES})
     return()
   endif()
   # One discovery per label set, each listing only its tests (ctest names stay Suite.Name).
   list(JOIN labelled ":" all_labelled)
   gtest_discover_tests(${name} TEST_FILTER "-${all_labelled}" DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 900)
+    PROPERTIES ${EXOMAP_GTEST_PROPERTIES})
   if(T_DATA_TESTS)
     list(JOIN T_DATA_TESTS ":" data_filter)
     gtest_discover_tests(${name} TEST_FILTER "${data_filter}" DISCOVERY_TIMEOUT 60
-      PROPERTIES TIMEOUT 900 LABELS data)
+      PROPERTIES ${EXOMAP_GTEST_PROPERTIES} LABELS data)
   endif()
   if(T_FIXTURE_BAG_TESTS)
     # gtest_discover_tests cannot pass a two-item LABELS, so the names it found get both
     # labels in a ctest include file read after its own.
     list(JOIN T_FIXTURE_BAG_TESTS ":" bag_filter)
     gtest_discover_tests(${name} TEST_FILTER "${bag_filter}" DISCOVERY_TIMEOUT 60
-      TEST_LIST ${name}_fixture_bag_tests PROPERTIES TIMEOUT 900)
+      TEST_LIST ${name}_fixture_bag_tests PROPERTIES ${EXOMAP_GTEST_PROPERTIES})
     set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_fixture_bag_labels.cmake)
     file(WRITE ${labels_file}
       "if(${name}_fixture_bag_tests)\n"
