@@ -57,8 +57,8 @@ fs::path FixtureBags(std::string* why) {
           "the fixture generator's npm packages are missing: npm ci --prefix " + fixtures.string();
       return;
     }
-    const fs::path out =
-        fs::temp_directory_path() / ("exomap_fixture_bags_" + std::to_string(::getpid()));
+    // Under the scratch root, so that the bags (about 40 MB) go when the test process exits.
+    const fs::path out = ScratchRoot() / "fixture_bags";
     fs::remove_all(out);
     const std::string command = "node '" + (fixtures / "make_bags.mjs").string() + "' '" +
                                 RealData().string() + "' '" + out.string() + "' > '" +

@@ -11,21 +11,13 @@
 #include "import/bag_reader.h"
 #include "import/mcap_reader.h"
 #include "tests/import/mcap_writer.h"
+#include "tests/storage/store_test_util.h"
 
 namespace exomap::import {
 namespace {
 
 namespace fs = std::filesystem;
 using testing::McapWriter;
-
-fs::path TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("exomap_bag_bad_" + std::to_string(::getpid()) + "_" +
-                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 fs::path WriteFile(const fs::path& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
@@ -62,7 +54,8 @@ McapWriter ThreeMessages(bool in_chunk, const std::string& compression = "") {
 }
 
 TEST(McapBadInput, WellFormedFilesRead) {
-  const fs::path dir = TempDir();
+  const exomap::storage::testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   int n = 0;
   EXPECT_TRUE(ReadAll(WriteFile(dir / "plain.mcap", ThreeMessages(false).bytes()), &n).ok());
   EXPECT_EQ(n, 3);
@@ -71,7 +64,8 @@ TEST(McapBadInput, WellFormedFilesRead) {
 }
 
 TEST(McapBadInput, EveryTruncationIsAnErrorNamingTheFile) {
-  const fs::path dir = TempDir();
+  const exomap::storage::testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   for (bool chunked : {false, true}) {
     const std::string bytes = ThreeMessages(chunked).bytes();
     // Cutting anywhere before the data-end record loses data; the reader must say so.
@@ -86,7 +80,8 @@ TEST(McapBadInput, EveryTruncationIsAnErrorNamingTheFile) {
 }
 
 TEST(McapBadInput, UnknownCompressionIsNamed) {
-  const fs::path dir = TempDir();
+  const exomap::storage::testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   core::Status s = ReadAll(WriteFile(dir / "brotli.mcap", ThreeMessages(true, "brotli").bytes()));
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("unknown compression 'brotli'"), std::string::npos) << s.ToString();
@@ -111,7 +106,8 @@ TEST(McapBadInput, TimestampsOutOfOrderNameTopicAndIndex) {
   w.Message(1, 2500, std::string("\x00\x01\x00\x00", 4));
   w.DataEnd();
   w.Footer();
-  core::Status s = ReadAll(WriteFile(TempDir() / "order.mcap", w.bytes()));
+  const exomap::storage::testing::TempDir tmp;
+  core::Status s = ReadAll(WriteFile(tmp.path() / "order.mcap", w.bytes()));
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("order.mcap: topic /chatter message 2: timestamps out of order"),
             std::string::npos)
@@ -124,13 +120,15 @@ TEST(McapBadInput, MessageBeforeItsChannelIsAnError) {
   w.Message(7, 1, "x");
   w.DataEnd();
   w.Footer();
-  core::Status s = ReadAll(WriteFile(TempDir() / "nochannel.mcap", w.bytes()));
+  const exomap::storage::testing::TempDir tmp;
+  core::Status s = ReadAll(WriteFile(tmp.path() / "nochannel.mcap", w.bytes()));
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.message().find("channel 7"), std::string::npos) << s.ToString();
 }
 
 TEST(McapBadInput, MissingTopicAndBadMagic) {
-  const fs::path dir = TempDir();
+  const exomap::storage::testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   auto bag = OpenBag(WriteFile(dir / "ok.mcap", ThreeMessages(false).bytes()));
   ASSERT_TRUE(bag.ok());
   core::Status s =
@@ -162,7 +160,8 @@ const char kDb3Schema[] =
     "timestamp INTEGER NOT NULL, data BLOB NOT NULL);";
 
 TEST(Db3BadInput, ReadsInTimeOrderAndRefusesBrokenTables) {
-  const fs::path dir = TempDir();
+  const exomap::storage::testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   const fs::path good = MakeDb3(
       dir / "good.db3", std::string(kDb3Schema) +
                             "INSERT INTO topics VALUES(1,'/a','std_msgs/msg/String','cdr','');"
@@ -197,7 +196,8 @@ TEST(Db3BadInput, ReadsInTimeOrderAndRefusesBrokenTables) {
 }
 
 TEST(Db3BadInput, TruncatedFileIsAnErrorNamingIt) {
-  const fs::path dir = TempDir();
+  const exomap::storage::testing::TempDir tmp;
+  const fs::path& dir = tmp.path();
   std::string sql = kDb3Schema;
   sql += "INSERT INTO topics VALUES(1,'/a','std_msgs/msg/String','cdr','');";
   for (int i = 0; i < 200; ++i) {
