@@ -1,8 +1,10 @@
 #include "server/services.h"
 
+#include <google/protobuf/descriptor.h>
 #include <spdlog/spdlog.h>
 
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -61,17 +63,26 @@ constexpr char kMap[] = "/exomap.v1.MapService/";
 
 std::string Method(const char* service, const char* name) { return std::string(service) + name; }
 
+// The index the generated SessionService gives UploadSession: gRPC numbers a service's
+// methods in the order of the proto file, which is the descriptor's order too.
+int UploadSessionMethodIndex() {
+  const google::protobuf::ServiceDescriptor* service =
+      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(
+          v1::SessionService::service_full_name());
+  const google::protobuf::MethodDescriptor* method =
+      service == nullptr ? nullptr : service->FindMethodByName("UploadSession");
+  if (method == nullptr) throw std::logic_error("exomap.v1.SessionService has no UploadSession");
+  return method->index();
+}
+
 }  // namespace
 
-// UploadSession is method 0 of exomap.v1.SessionService, as the generated Service numbers
-// them (the order of proto/exomap/v1/session_service.proto). MarkMethodStreamed swaps its
-// handler for one that reads bytes; gRPC then treats it as a bidi stream, which for the sync
-// server differs from a client stream only in how many messages may go each way.
-constexpr int kUploadSessionMethod = 0;
-
+// MarkMethodStreamed swaps UploadSession's handler for one that reads bytes; gRPC then treats
+// it as a bidi stream, which for the sync server differs from a client stream only in how
+// many messages may go each way.
 SessionServiceImpl::SessionServiceImpl(ServiceContext& ctx) : ctx_(ctx) {
   MarkMethodStreamed(
-      kUploadSessionMethod,
+      UploadSessionMethodIndex(),
       new grpc::internal::ClientStreamingHandler<SessionServiceImpl, grpc::ByteBuffer,
                                                  v1::UploadSessionResponse>(
           [](SessionServiceImpl* service, grpc::ServerContext* rpc,
