@@ -1,6 +1,5 @@
 #include "server/convert/navigation_convert.h"
 
-#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,16 +7,6 @@ namespace exomap::convert {
 
 using core::terrain::ElevationMap;
 using core::terrain::GridGeometry;
-
-CellWindow WindowOf(const GridGeometry& grid, const Eigen::Vector2d& min,
-                    const Eigen::Vector2d& max) {
-  const Eigen::Vector2i lo = grid.CellOf(min.x(), min.y());
-  const Eigen::Vector2i hi = grid.CellOf(max.x(), max.y());
-  const int col0 = std::max(lo.x(), 0), row0 = std::max(lo.y(), 0);
-  const int col1 = std::min(hi.x(), grid.width - 1), row1 = std::min(hi.y(), grid.height - 1);
-  if (col1 < col0 || row1 < row0) return CellWindow{};
-  return CellWindow{col0, row0, col1 - col0 + 1, row1 - row0 + 1};
-}
 
 CellWindow WholeGrid(const GridGeometry& grid) { return CellWindow{0, 0, grid.width, grid.height}; }
 

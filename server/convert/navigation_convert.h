@@ -10,19 +10,9 @@
 
 namespace exomap::convert {
 
-// A rectangle of whole cells of a grid: columns [col, col + cols), rows [row, row + rows).
-struct CellWindow {
-  int col = 0;
-  int row = 0;
-  int cols = 0;
-  int rows = 0;
-  int64_t cell_count() const { return static_cast<int64_t>(cols) * rows; }
-};
-
-// The window of `grid`'s cells that overlap the x-y box [min, max], clipped to the grid;
-// empty (cols or rows 0) when the box misses the grid.
-CellWindow WindowOf(const core::terrain::GridGeometry& grid, const Eigen::Vector2d& min,
-                    const Eigen::Vector2d& max);
+// A rectangle of whole cells of a grid (core's; core::terrain::CellsOverlapping gives the
+// window of a region).
+using core::terrain::CellWindow;
 
 // The whole grid as a window.
 CellWindow WholeGrid(const core::terrain::GridGeometry& grid);

@@ -47,7 +47,9 @@ grpc::Status WindowOfRequest(const core::terrain::ElevationMap& map,
   Eigen::Vector2d min, max;
   core::Status valid = convert::FromProto(request.region(), &min, &max);
   if (!valid.ok()) return ToGrpcStatus(valid);
-  *window = convert::WindowOf(map.grid, min, max);
+  core::StatusOr<convert::CellWindow> overlap = core::terrain::CellsOverlapping(map.grid, min, max);
+  if (!overlap.ok()) return ToGrpcStatus(overlap.status());
+  *window = *overlap;
   if (window->cell_count() > 0) return grpc::Status::OK;
   const core::terrain::GridGeometry& g = map.grid;
   return grpc::Status(

@@ -44,7 +44,7 @@ TEST(NavigationConvertTest, WholeMapSurvivesTheRoundTripWithItsUnknownCells) {
 TEST(NavigationConvertTest, WindowIsClippedToTheGridAndKeepsItsOwnOrigin) {
   const ElevationMap map = SmallMap();
   // x from -0.6 (col 0) to 5 (beyond col 3), y from 2.6 (row 1) to 2.9 (row 1).
-  const CellWindow window = WindowOf(map.grid, {-0.6, 2.6}, {5.0, 2.9});
+  const CellWindow window = core::terrain::CellsOverlapping(map.grid, {-0.6, 2.6}, {5.0, 2.9}).value();
   EXPECT_EQ(window.col, 0);
   EXPECT_EQ(window.row, 1);
   EXPECT_EQ(window.cols, 4);
@@ -55,7 +55,7 @@ TEST(NavigationConvertTest, WindowIsClippedToTheGridAndKeepsItsOwnOrigin) {
   ASSERT_TRUE(part.ok());
   EXPECT_DOUBLE_EQ(part->grid.origin.y(), 2.5);
   EXPECT_EQ(part->elevation[0], 4.0f);  // cell (0, 1) of the source
-  EXPECT_EQ(WindowOf(map.grid, {10, 10}, {11, 11}).cell_count(), 0);
+  EXPECT_EQ(core::terrain::CellsOverlapping(map.grid, {10, 10}, {11, 11}).value().cell_count(), 0);
 }
 
 TEST(NavigationConvertTest, MismatchedLayersAreRejected) {
