@@ -5,19 +5,24 @@
 namespace exomap::server {
 namespace {
 
-// `text` with its control bytes written as \n or \xHH.
-std::string EscapeControlBytes(std::string_view text) {
+// `text` with every byte for which `escape(byte)` holds written as \n, \\, \" or \xHH.
+template <typename EscapePredicate>
+std::string Escaped(std::string_view text, EscapePredicate escape) {
   std::string out;
-  out.reserve(text.size());
+  out.reserve(text.size() + 16);
   for (unsigned char c : text) {
-    if (c == '\n') {
+    if (!escape(c)) {
+      out += static_cast<char>(c);
+    } else if (c == '\n') {
       out += "\\n";
-    } else if (c < 0x20 || c == 0x7f) {
+    } else if (c == '\\') {
+      out += "\\\\";
+    } else if (c == '"') {
+      out += "\\\"";
+    } else {
       char hex[5];
       std::snprintf(hex, sizeof(hex), "\\x%02x", c);
       out += hex;
-    } else {
-      out += static_cast<char>(c);
     }
   }
   return out;
@@ -26,30 +31,16 @@ std::string EscapeControlBytes(std::string_view text) {
 }  // namespace
 
 std::string ClientText(std::string_view text, size_t max_bytes) {
-  const std::string_view kept = text.substr(0, max_bytes);
-  std::string out;
-  out.reserve(kept.size() + 16);
-  for (unsigned char c : kept) {
-    if (c == '\\') {
-      out += "\\\\";
-    } else if (c == '"') {
-      out += "\\\"";
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c < 0x20 || c >= 0x7f) {
-      char hex[5];
-      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
-      out += hex;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
+  std::string out = Escaped(text.substr(0, max_bytes), [](unsigned char c) {
+    return c < 0x20 || c >= 0x7f || c == '"' || c == '\\';
+  });
   if (text.size() > max_bytes) out += "...(" + std::to_string(text.size()) + " bytes)";
   return out;
 }
 
 std::string BoundedMessage(std::string_view message, size_t max_bytes) {
-  std::string escaped = EscapeControlBytes(message);
+  std::string escaped =
+      Escaped(message, [](unsigned char c) { return c < 0x20 || c == 0x7f; });
   if (escaped.size() <= max_bytes) return escaped;
   const size_t tail = max_bytes / 4;
   const size_t marker = 40;  // "...(N bytes omitted)..." with room for N
