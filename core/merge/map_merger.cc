@@ -187,8 +187,8 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
                                      options, &d, progress);
   if (!edges.ok()) return edges.status();
   d.seconds.registration = SecondsSince(t) - d.seconds.recognition;  // loading + PnP
-  edges = KeepConsistentEdges(*edges, previous, *header, options.consistency,
-                              &d.edges_inconsistent);
+  edges = KeepConsistentEdges(*edges, previous, *header, static_cast<int>(result.pending.size()),
+                              options.consistency, &d.edges_inconsistent);
   if (!edges.ok()) return edges.status();
   for (const InterSessionEdge& e : options.extra_edges) edges->push_back(e);
   d.edges_added = static_cast<int>(edges->size());

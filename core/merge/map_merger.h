@@ -58,14 +58,30 @@ struct IntraSessionLoopOptions {
 // T_q1_q2 close the loop p1 q1 q2 p2 within `gate` (s = path between q1 and q2). The edge
 // most others agree with wins and only those agreeing with it are kept, so a cluster of
 // look-alike places does not pull the session away from the true one. A part of the map
-// that fewer than `min_support` agreeing edges reach gets none of them: one or two
+// that fewer agreeing edges reach than SupportNeeded gets none of them: one or two
 // registrations of a small, far region can agree by chance (7 m off in the simulator's
 // `human` scenario), and the session is better left disconnected there until a later
 // session links it.
+//
+// A session yields at most one registered edge per keyframe with a BoW vector, so one with
+// fewer such keyframes than min_support could never merge. For it the support needed is
+// all it can give (never below short_session_support), and its edges must agree within the
+// stricter short_session_gate: fewer chances to agree, each one harder to meet by chance.
+// A session with at least min_support registrable keyframes is judged exactly as before.
 struct EdgeConsistencyOptions {
   bool enabled = true;
   DriftGate gate{0.5, 0.1, 0.15, 0.01};
   int min_support = 3;
+  int short_session_support = 2;  // a one-keyframe session never merges on registration
+  DriftGate short_session_gate{0.15, 0.05, 0.05, 0.01};
+
+  // Agreeing edges a part of the map needs from a session with `registrable_keyframes`
+  // keyframes that have a BoW vector: min_support, lowered to registrable_keyframes when
+  // that is fewer, but never below short_session_support (nor min_support, if smaller).
+  int SupportNeeded(int registrable_keyframes) const;
+  // The gate two such edges must agree within: short_session_gate when SupportNeeded is
+  // below min_support, `gate` otherwise.
+  const DriftGate& GateFor(int registrable_keyframes) const;
 };
 
 // How a session is merged. Defaults follow the paper and the stages' own defaults.

@@ -211,9 +211,19 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
   return outcome;
 }
 
+int EdgeConsistencyOptions::SupportNeeded(int registrable_keyframes) const {
+  const int floor = std::min(short_session_support, min_support);
+  return std::max(floor, std::min(min_support, registrable_keyframes));
+}
+
+const DriftGate& EdgeConsistencyOptions::GateFor(int registrable_keyframes) const {
+  return SupportNeeded(registrable_keyframes) < min_support ? short_session_gate : gate;
+}
+
 StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     const std::vector<InterSessionEdge>& edges, const MapState& previous,
-    const SessionHeader& new_header, const EdgeConsistencyOptions& options, int* dropped) {
+    const SessionHeader& new_header, int registrable_keyframes,
+    const EdgeConsistencyOptions& options, int* dropped) {
   *dropped = 0;
   if (!options.enabled || previous.sessions.empty()) return edges;
   std::map<std::string, int> index;
@@ -240,13 +250,15 @@ StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     part[i] = parts->part_anchor[s->second];
     T_map_p[i] = p->second.ToIsometry();
   }
+  const int support = options.SupportNeeded(registrable_keyframes);
+  const DriftGate& gate = options.GateFor(registrable_keyframes);
   auto agree = [&](size_t i, size_t j) {
     if (i == j) return true;
     const InterSessionEdge &a = edges[i], &b = edges[j];
     const Iso via_map = a.T_from_to.ToIsometry().inverse() * T_map_p[i].inverse() * T_map_p[j] *
                         b.T_from_to.ToIsometry();
     const Iso odometry = own.at(a.to_vertex).inverse() * own.at(b.to_vertex);
-    return options.gate.Admits(odometry.inverse() * via_map,
+    return gate.Admits(odometry.inverse() * via_map,
                                std::abs(path.at(b.to_vertex) - path.at(a.to_vertex)));
   };
   std::map<int, size_t> winner;  // per part
@@ -264,7 +276,7 @@ StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
   }
   std::vector<InterSessionEdge> kept;
   for (size_t i = 0; i < n; ++i) {
-    const bool supported = part[i] >= 0 && best_votes.at(part[i]) >= options.min_support;
+    const bool supported = part[i] >= 0 && best_votes.at(part[i]) >= support;
     if (part[i] < 0 || (supported && agree(winner.at(part[i]), i))) {
       kept.push_back(edges[i]);
     } else {

@@ -32,12 +32,15 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
                                            const MergeOptions& options);
 
 // The registered edges of a merge (all from merged sessions to `new_header`'s session) that
-// agree, per part of the map, with the edge most others agree with (EdgeConsistencyOptions),
-// in input order, and none into a part fewer than min_support of them agree on; *dropped
-// counts the others. Edges whose map vertex has no pose are kept.
+// agree, per part of the map, with the edge most others agree with (EdgeConsistencyOptions,
+// within GateFor(registrable_keyframes)), in input order, and none into a part fewer than
+// SupportNeeded(registrable_keyframes) of them agree on; *dropped counts the others. Edges
+// whose map vertex has no pose are kept. `registrable_keyframes`: the new session's
+// keyframes with a BoW vector (each gives at most one edge).
 StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     const std::vector<InterSessionEdge>& edges, const MapState& previous,
-    const SessionHeader& new_header, const EdgeConsistencyOptions& options, int* dropped);
+    const SessionHeader& new_header, int registrable_keyframes,
+    const EdgeConsistencyOptions& options, int* dropped);
 
 // Optimises the first session alone (its own edges plus `loops`, all within it) with its
 // first vertex held at its uploaded pose, so the map frame stays the session's own frame.

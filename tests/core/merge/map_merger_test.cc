@@ -443,14 +443,16 @@ struct ConsistencyCase {
   }
 };
 
-ConsistencyCase MakeConsistencyCase() {
+// `keyframes`: how many vertices session "b" has (all registrable in these tests).
+ConsistencyCase MakeConsistencyCase(int keyframes = 5) {
   ConsistencyCase c;
   c.previous.sessions = {"a"};
   c.new_session.id = "b";
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < std::max(keyframes, 5); ++k) {
     Pose p;
     p.translation = Eigen::Vector3d(k, 0, 0);
     c.previous.poses[{"a", k}] = p;
+    if (k >= keyframes) continue;
     Vertex v;
     v.id = k;
     v.T_m_b = p;
@@ -463,18 +465,63 @@ TEST(EdgeConsistencyTest, APartReachedByTooFewAgreeingEdgesGetsNone) {
   const ConsistencyCase c = MakeConsistencyCase();
   EdgeConsistencyOptions options;  // min_support 3
   int dropped = 0;
-  auto two = KeepConsistentEdges(c.Edges(2), c.previous, c.new_session, options, &dropped);
+  auto two = KeepConsistentEdges(c.Edges(2), c.previous, c.new_session, 5, options, &dropped);
   ASSERT_TRUE(two.ok()) << two.status().ToString();
-  EXPECT_TRUE(two->empty()) << "two agreeing edges are not enough to join the map";
+  EXPECT_TRUE(two->empty()) << "two agreeing edges of a 5-keyframe session do not join the map";
   EXPECT_EQ(dropped, 2);
-  auto three = KeepConsistentEdges(c.Edges(3), c.previous, c.new_session, options, &dropped);
+  auto three = KeepConsistentEdges(c.Edges(3), c.previous, c.new_session, 5, options, &dropped);
   ASSERT_TRUE(three.ok());
   EXPECT_EQ(three->size(), 3u);
   EXPECT_EQ(dropped, 0);
   options.min_support = 1;
-  auto one = KeepConsistentEdges(c.Edges(1), c.previous, c.new_session, options, &dropped);
+  auto one = KeepConsistentEdges(c.Edges(1), c.previous, c.new_session, 5, options, &dropped);
   ASSERT_TRUE(one.ok());
   EXPECT_EQ(one->size(), 1u);
+}
+
+TEST(EdgeConsistencyTest, SupportNeededIsAllAShortSessionCanGiveWithAFloorOfTwo) {
+  const EdgeConsistencyOptions options;  // min_support 3, short_session_support 2
+  EXPECT_EQ(options.SupportNeeded(0), 2);
+  EXPECT_EQ(options.SupportNeeded(1), 2) << "one registration alone never links a session";
+  EXPECT_EQ(options.SupportNeeded(2), 2);
+  // Sessions that can give min_support edges are judged as before the short-session rule.
+  for (int keyframes : {3, 4, 10, 1000}) {
+    EXPECT_EQ(options.SupportNeeded(keyframes), 3) << keyframes;
+    EXPECT_EQ(&options.GateFor(keyframes), &options.gate) << keyframes;
+  }
+  EXPECT_EQ(&options.GateFor(2), &options.short_session_gate);
+  EdgeConsistencyOptions lenient;
+  lenient.min_support = 1;  // a smaller min_support is never raised to the floor
+  EXPECT_EQ(lenient.SupportNeeded(1), 1);
+  EXPECT_EQ(&lenient.GateFor(1), &lenient.gate);
+}
+
+TEST(EdgeConsistencyTest, ATwoKeyframeSessionMergesOnBothEdgesAgreeingWithinTheStricterGate) {
+  const ConsistencyCase c = MakeConsistencyCase(2);
+  const EdgeConsistencyOptions options;
+  int dropped = 0;
+  auto both = KeepConsistentEdges(c.Edges(2), c.previous, c.new_session, 2, options, &dropped);
+  ASSERT_TRUE(both.ok()) << both.status().ToString();
+  EXPECT_EQ(both->size(), 2u) << "both keyframes registered and agree: the session can link";
+  EXPECT_EQ(dropped, 0);
+  auto one = KeepConsistentEdges(c.Edges(1), c.previous, c.new_session, 2, options, &dropped);
+  ASSERT_TRUE(one.ok());
+  EXPECT_TRUE(one->empty()) << "one of its two keyframes registered: not enough";
+  EXPECT_EQ(dropped, 1);
+  // The second edge 0.3 m off the first: within the ordinary gate (0.5 m), which a session
+  // with three edges would accept, but not within the short session's (0.15 m + 5 cm/m).
+  std::vector<InterSessionEdge> apart = c.Edges(2);
+  apart[1].T_from_to.translation.x() += 0.3;
+  auto off = KeepConsistentEdges(apart, c.previous, c.new_session, 2, options, &dropped);
+  ASSERT_TRUE(off.ok());
+  EXPECT_TRUE(off->empty()) << "two edges 0.3 m apart do not link a two-keyframe session";
+  EXPECT_EQ(dropped, 2);
+  const ConsistencyCase five = MakeConsistencyCase(5);
+  std::vector<InterSessionEdge> three = five.Edges(3);
+  three[1].T_from_to.translation.x() += 0.3;
+  auto ordinary = KeepConsistentEdges(three, five.previous, five.new_session, 5, options, &dropped);
+  ASSERT_TRUE(ordinary.ok());
+  EXPECT_EQ(ordinary->size(), 3u) << "the ordinary gate still admits 0.3 m";
 }
 
 }  // namespace
