@@ -47,6 +47,18 @@ upload_limits:
   max_path_length_m: 20000   # the whole walk, vertices in time order
   max_speed_mps: 5           # an odometry edge's length over the time between its vertices (+1 m)
 
+# Calls at once, and idle uploads. Each call in flight holds a thread of the daemon (and an
+# upload its keyframes), so these bound what clients can make it hold. A call beyond a bound
+# is refused at once with RESOURCE_EXHAUSTED naming the key; retry when one has finished.
+calls:
+  max_uploads: 8     # UploadSession calls at once. Default 8.
+  max_streams: 64    # long-lived streams at once: WatchMap, WatchSession, TrackSession and
+                     # UploadSession (an upload takes one of each). Default 64.
+  # An upload whose client sends nothing for this many seconds (between two messages; a
+  # whole keyframe must arrive within it) is ended with DEADLINE_EXCEEDED and stores
+  # nothing. Default 30.
+  upload_idle_timeout_seconds: 30
+
 # How many of the newest merged sessions a merge may still move (pose-graph optimisation).
 # Older sessions are settled: held where they are, and their part of the lifelong map is
 # folded once and kept, so a merge costs the same on walk 500 as on walk 5. Larger values

@@ -2,12 +2,14 @@
 add_subdirectory(convert)
 
 add_library(exomap_server STATIC
+  call_slots.cc
   config.cc
   grpc_status.cc
   server.cc
   services.cc
   merge_job.cc
   feature_pool.cc
+  idle_watchdog.cc
   memory_release.cc
   merge_queue.cc
   handlers/map_handlers.cc

@@ -77,6 +77,37 @@ core::Status ReadAuth(const YAML::Node& node, AuthConfig* auth) {
                    {{"tokens_file", &auth->tokens_file}, {"audit_log", &auth->audit_log}});
 }
 
+core::Status ReadCalls(const YAML::Node& node, CallsConfig* calls) {
+  if (!node.IsMap()) return core::InvalidArgument("key 'calls' must be a mapping");
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string full = "calls." + key;
+    if (key == "max_uploads") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &calls->max_uploads));
+    } else if (key == "max_streams") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &calls->max_streams));
+    } else if (key == "upload_idle_timeout_seconds") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &calls->upload_idle_timeout_seconds));
+    } else {
+      return core::InvalidArgument("unknown key '" + full + "'");
+    }
+  }
+  return core::Status::Ok();
+}
+
+core::Status ValidateCalls(const CallsConfig& calls) {
+  if (calls.max_uploads < 1 || calls.max_uploads > 4096) {
+    return core::InvalidArgument("calls.max_uploads must be 1 to 4096");
+  }
+  if (calls.max_streams < 1 || calls.max_streams > 65536) {
+    return core::InvalidArgument("calls.max_streams must be 1 to 65536");
+  }
+  if (!(calls.upload_idle_timeout_seconds > 0) || calls.upload_idle_timeout_seconds > 86400) {
+    return core::InvalidArgument("calls.upload_idle_timeout_seconds must be in (0, 86400]");
+  }
+  return core::Status::Ok();
+}
+
 core::Status ValidateSecurity(const ServerConfig& config) {
   if (config.tls.cert.empty() != config.tls.key.empty()) {
     return core::InvalidArgument("tls.cert and tls.key must be given together");
@@ -140,6 +171,7 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
     else if (key == "workers") s = ReadScalar(v, key, &config->workers);
     else if (key == "benchmark_full_replay") s = ReadScalar(v, key, &config->benchmark_full_replay);
+    else if (key == "calls") s = ReadCalls(v, &config->calls);
     else if (key == "tls") s = ReadTls(v, &config->tls);
     else if (key == "auth") s = ReadAuth(v, &config->auth);
     else s = core::InvalidArgument("unknown key '" + key + "'");
@@ -190,6 +222,7 @@ core::Status ValidateConfig(const ServerConfig& config) {
     return core::InvalidArgument("log_level '" + config.log_level +
                                  "' must be one of trace, debug, info, warn, error");
   }
+  EXOMAP_RETURN_IF_ERROR(ValidateCalls(config.calls));
   return ValidateSecurity(config);
 }
 

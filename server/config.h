@@ -24,6 +24,14 @@ struct AuthConfig {
   std::string audit_log;    // admin actions; empty: beside the store (DefaultAuditLogPath)
 };
 
+// Calls in flight at once, and how long an upload may wait for its client (calls: in the
+// YAML). A call beyond a bound is refused with RESOURCE_EXHAUSTED naming the key.
+struct CallsConfig {
+  int max_uploads = 8;                       // UploadSession calls at once
+  int max_streams = 64;                      // WatchMap, WatchSession, TrackSession, UploadSession
+  double upload_idle_timeout_seconds = 30;   // an upload receiving nothing this long is cancelled
+};
+
 struct ServerConfig {
   std::string store_path;                      // SQLite file; DefaultStorePath() when empty
   std::string listen = "127.0.0.1:50051";      // host:port; port 0 picks a free one
@@ -38,6 +46,7 @@ struct ServerConfig {
   int64_t map_cache_bytes = 64ll << 20;        // session octrees kept in memory
   bool benchmark_full_replay = false;          // benchmark baseline: re-fold everything
   int workers = 0;                             // keyframes processed at once; 0: every core
+  CallsConfig calls;
   TlsConfig tls;
   AuthConfig auth;
 };

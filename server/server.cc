@@ -2,6 +2,7 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -10,8 +11,10 @@
 #include "core/common/file_bytes.h"
 #include "server/auth/audit_log.h"
 #include "server/auth/authorizer.h"
+#include "server/call_slots.h"
 #include "server/client_text.h"
 #include "server/feature_pool.h"
+#include "server/idle_watchdog.h"
 #include "server/map_view.h"
 #include "server/memory_release.h"
 #include "server/merge_job.h"
@@ -88,6 +91,17 @@ core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ListenCredentials(
   spdlog::info("TLS with {}{}", config.tls.cert,
                config.tls.client_ca.empty() ? "" : "; client certificates required");
   return TlsCredentials(config.tls);
+}
+
+// Ends uploads whose client sent nothing for `seconds` (calls.upload_idle_timeout_seconds).
+std::unique_ptr<IdleWatchdog> UploadWatchdog(double seconds) {
+  return std::make_unique<IdleWatchdog>(
+      std::chrono::duration_cast<IdleWatchdog::Clock::duration>(
+          std::chrono::duration<double>(seconds)),
+      grpc::StatusCode::DEADLINE_EXCEEDED,
+      fmt::format("upload cancelled: nothing received for {:g} s (calls.upload_idle_timeout_"
+                  "seconds in the exomapd config); nothing of it was stored, upload it again",
+                  seconds));
 }
 
 }  // namespace
@@ -218,6 +232,15 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   EXOMAP_RETURN_IF_ERROR(server->RecoverInterruptedMerges());
   EXOMAP_RETURN_IF_ERROR(server->QueueUnmergedSessions());
 
+  server->upload_slots_ = std::make_unique<CallSlots>("uploads", "calls.max_uploads",
+                                                      config.calls.max_uploads);
+  server->stream_slots_ = std::make_unique<CallSlots>(
+      "long-lived streams (WatchMap, WatchSession, TrackSession, UploadSession)",
+      "calls.max_streams", config.calls.max_streams);
+  server->upload_watchdog_ = UploadWatchdog(config.calls.upload_idle_timeout_seconds);
+  server->ctx_.upload_watchdog = server->upload_watchdog_.get();
+  server->ctx_.upload_slots = server->upload_slots_.get();
+  server->ctx_.stream_slots = server->stream_slots_.get();
   server->session_service_ = std::make_unique<SessionServiceImpl>(server->ctx_);
   server->admin_service_ = std::make_unique<AdminServiceImpl>(server->ctx_);
   server->map_service_ = std::make_unique<MapServiceImpl>(server->ctx_);

@@ -14,6 +14,8 @@
 
 namespace exomap::server {
 
+class CallSlots;
+class IdleWatchdog;
 class SessionServiceImpl;
 class AdminServiceImpl;
 class MapServiceImpl;
@@ -69,6 +71,9 @@ class ExomapServer {
   std::unique_ptr<MergeJob> merge_job_;
   std::unique_ptr<MergeQueue> merge_queue_;
   std::unique_ptr<FeaturePool> feature_pool_;  // before grpc_server_: uploads use it
+  std::unique_ptr<CallSlots> upload_slots_;    // before grpc_server_: calls hold slots
+  std::unique_ptr<CallSlots> stream_slots_;
+  std::unique_ptr<IdleWatchdog> upload_watchdog_;  // before grpc_server_: uploads use it
   std::unique_ptr<grpc::Server> grpc_server_;
   std::string address_;
 };

@@ -9,7 +9,9 @@
 
 namespace exomap::server {
 
+class CallSlots;
 class FeaturePool;
+class IdleWatchdog;
 class MergeQueue;
 class MergeJob;
 class MapView;
@@ -27,6 +29,9 @@ struct ServiceContext {
   FeaturePool* features = nullptr;      // not owned; null: the merge extracts every feature
   auth::Authorizer* auth = nullptr;     // not owned; null: every caller may call everything
   auth::AuditLog* audit = nullptr;      // not owned; null: admin actions are not recorded
+  CallSlots* upload_slots = nullptr;    // not owned; null: no bound on uploads at once
+  CallSlots* stream_slots = nullptr;    // not owned; null: no bound on long-lived streams
+  IdleWatchdog* upload_watchdog = nullptr;  // not owned; null: uploads may wait for ever
   ServerConfig config;
   std::atomic<bool> shutting_down{false};  // set on SIGTERM: new uploads are refused
 };

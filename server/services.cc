@@ -11,6 +11,7 @@
 #include "server/auth/audit_log.h"
 #include "server/auth/authorizer.h"
 #include "server/auth/method_policy.h"
+#include "server/call_slots.h"
 #include "server/handlers/localization_handlers.h"
 #include "server/handlers/map_export_handlers.h"
 #include "server/handlers/map_handlers.h"
@@ -35,6 +36,8 @@ grpc::Status RunCaught(std::string_view method, Fn&& fn) {
 
 // Every RPC goes through here: the caller's role is checked against `method`'s policy
 // (server/auth/method_policy.cc) before the handler runs; a denied call never reaches it.
+// The long-lived calls (uploads, WatchMap, WatchSession, TrackSession) then take a slot
+// (RunInSlot, ctx.upload_slots / ctx.stream_slots), so a denied call takes none.
 template <typename Fn>
 grpc::Status Guard(ServiceContext& ctx, grpc::ServerContext* rpc, std::string_view method,
                    Fn&& fn) {
@@ -95,8 +98,12 @@ SessionServiceImpl::SessionServiceImpl(ServiceContext& ctx) : ctx_(ctx) {
 grpc::Status SessionServiceImpl::UploadSessionBytes(grpc::ServerContext* rpc,
                                                     grpc::ServerReader<grpc::ByteBuffer>* reader,
                                                     v1::UploadSessionResponse* response) {
-  return Guard(ctx_, rpc, Method(kSession, "UploadSession"),
-               [&] { return HandleUploadSession(ctx_, rpc, reader, response); });
+  return Guard(ctx_, rpc, Method(kSession, "UploadSession"), [&] {
+    return RunInSlot(ctx_.upload_slots, [&] {
+      return RunInSlot(ctx_.stream_slots,
+                       [&] { return HandleUploadSession(ctx_, rpc, reader, response); });
+    });
+  });
 }
 
 grpc::Status SessionServiceImpl::GetSession(grpc::ServerContext* rpc,
@@ -109,8 +116,10 @@ grpc::Status SessionServiceImpl::GetSession(grpc::ServerContext* rpc,
 grpc::Status SessionServiceImpl::WatchSession(grpc::ServerContext* rpc,
                                               const v1::WatchSessionRequest* request,
                                               grpc::ServerWriter<v1::MergeProgress>* writer) {
-  return Guard(ctx_, rpc, Method(kSession, "WatchSession"),
-               [&] { return HandleWatchSession(ctx_, rpc, *request, writer); });
+  return Guard(ctx_, rpc, Method(kSession, "WatchSession"), [&] {
+    return RunInSlot(ctx_.stream_slots,
+                     [&] { return HandleWatchSession(ctx_, rpc, *request, writer); });
+  });
 }
 
 grpc::Status MapServiceImpl::GetTrajectory(grpc::ServerContext* rpc,
@@ -128,8 +137,10 @@ grpc::Status MapServiceImpl::PlanPath(grpc::ServerContext* rpc, const v1::PlanPa
 
 grpc::Status MapServiceImpl::WatchMap(grpc::ServerContext* rpc, const v1::WatchMapRequest* request,
                                       grpc::ServerWriter<v1::MapEvent>* writer) {
-  return Guard(ctx_, rpc, Method(kMap, "WatchMap"),
-               [&] { return HandleWatchMap(ctx_, rpc, *request, writer); });
+  return Guard(ctx_, rpc, Method(kMap, "WatchMap"), [&] {
+    return RunInSlot(ctx_.stream_slots,
+                     [&] { return HandleWatchMap(ctx_, rpc, *request, writer); });
+  });
 }
 
 grpc::Status MapServiceImpl::GetElevationMap(grpc::ServerContext* rpc,
@@ -150,7 +161,9 @@ grpc::Status AdminServiceImpl::DeleteSession(grpc::ServerContext* rpc,
                                              const v1::DeleteSessionRequest* request,
                                              v1::DeleteSessionResponse* response) {
   return AuditedGuard(ctx_, rpc, Method(kAdmin, "DeleteSession"), "id=" + request->id(),
-                      [&] { return HandleDeleteSession(ctx_, *request, response); });
+                      [&] {
+                        return HandleDeleteSession(ctx_, *request, rpc->deadline(), response);
+                      });
 }
 
 grpc::Status AdminServiceImpl::ListVersions(grpc::ServerContext* rpc,
@@ -165,14 +178,18 @@ grpc::Status AdminServiceImpl::Rollback(grpc::ServerContext* rpc,
                                         v1::RollbackResponse* response) {
   return AuditedGuard(ctx_, rpc, Method(kAdmin, "Rollback"),
                       "to_version=" + std::to_string(request->to_version()),
-                      [&] { return HandleRollback(ctx_, *request, response); });
+                      [&] {
+                        return HandleRollback(ctx_, *request, rpc->deadline(), response);
+                      });
 }
 
 grpc::Status AdminServiceImpl::RemergeSession(grpc::ServerContext* rpc,
                                               const v1::RemergeSessionRequest* request,
                                               v1::RemergeSessionResponse* response) {
   return AuditedGuard(ctx_, rpc, Method(kAdmin, "RemergeSession"), "id=" + request->id(),
-                      [&] { return HandleRemergeSession(ctx_, *request, response); });
+                      [&] {
+                        return HandleRemergeSession(ctx_, *request, rpc->deadline(), response);
+                      });
 }
 
 grpc::Status AdminServiceImpl::RetrainVocabulary(grpc::ServerContext* rpc,
@@ -205,8 +222,9 @@ grpc::Status MapServiceImpl::Localize(grpc::ServerContext* rpc, const v1::Locali
 grpc::Status MapServiceImpl::TrackSession(
     grpc::ServerContext* rpc,
     grpc::ServerReaderWriter<v1::TrackSessionResponse, v1::TrackSessionRequest>* stream) {
-  return Guard(ctx_, rpc, Method(kMap, "TrackSession"),
-               [&] { return HandleTrackSession(ctx_, rpc, stream); });
+  return Guard(ctx_, rpc, Method(kMap, "TrackSession"), [&] {
+    return RunInSlot(ctx_.stream_slots, [&] { return HandleTrackSession(ctx_, rpc, stream); });
+  });
 }
 
 }  // namespace exomap::server

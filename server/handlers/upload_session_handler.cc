@@ -9,6 +9,7 @@
 #include "server/convert/session_convert.h"
 #include "server/feature_pool.h"
 #include "server/grpc_status.h"
+#include "server/idle_watchdog.h"
 #include "server/merge_queue.h"
 #include "server/session_id.h"
 #include "storage/session_digest.h"
@@ -24,16 +25,23 @@ grpc::Status Invalid(const std::string& message) {
 }
 
 // The messages of an upload stream, parsed here so that bytes which are not an
-// UploadSessionRequest are told apart from the stream's end.
+// UploadSessionRequest are told apart from the stream's end. Each read is watched: a client
+// that sends nothing for calls.upload_idle_timeout_seconds has its call cancelled.
 class UploadStream {
  public:
-  explicit UploadStream(grpc::ServerReader<grpc::ByteBuffer>* reader) : reader_(reader) {}
+  UploadStream(grpc::ServerReader<grpc::ByteBuffer>* reader, IdleWatchdog* watchdog,
+               grpc::ServerContext* rpc)
+      : reader_(reader), watchdog_(watchdog), watch_(watchdog, rpc) {}
 
   // The next message in `request`: OK; OK with *ended set when the client closed the
-  // stream (or it broke); INVALID_ARGUMENT naming the message when it does not parse.
+  // stream (or it broke); INVALID_ARGUMENT naming the message when it does not parse; the
+  // watchdog's status when the client was idle too long.
   grpc::Status Read(v1::UploadSessionRequest* request, bool* ended) {
     grpc::ByteBuffer bytes;
+    watch_.BeginWait();
     *ended = !reader_->Read(&bytes);
+    watch_.EndWait();
+    if (*ended && watch_.timed_out()) return watchdog_->status();
     if (*ended) return grpc::Status::OK;
     const int64_t index = read_++;
     if (grpc::SerializationTraits<v1::UploadSessionRequest>::Deserialize(&bytes, request).ok()) {
@@ -46,6 +54,8 @@ class UploadStream {
 
  private:
   grpc::ServerReader<grpc::ByteBuffer>* reader_;
+  IdleWatchdog* watchdog_;  // null: reads are not watched
+  IdleWatchdog::Watch watch_;
   int64_t read_ = 0;
 };
 
@@ -146,7 +156,7 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
   }
   core::Session session;
   PendingFeatures features;
-  UploadStream stream(reader);
+  UploadStream stream(reader, ctx.upload_watchdog, rpc);
   grpc::Status status = ReadHeader(ctx, &stream, &session);
   if (status.ok()) status = ReadKeyframes(ctx, rpc, &stream, &session, &features);
   if (status.ok()) status = ToGrpcStatus(core::ValidateSession(session, ctx.config.upload_limits));

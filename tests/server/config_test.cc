@@ -85,6 +85,34 @@ TEST(ConfigTest, TyposAndBadValuesAreErrorsNamingTheKey) {
   EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("log_level"));
 }
 
+TEST(ConfigTest, CallBoundsAreReadCheckedAndTyposNamed) {
+  ServerConfig config;
+  EXPECT_EQ(config.calls.max_uploads, 8);
+  EXPECT_EQ(config.calls.max_streams, 64);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("calls", "calls:\n  max_uploads: 2\n  max_streams: 5\n"
+                                                "  upload_idle_timeout_seconds: 0.25\n"),
+                             &config)
+                  .ok());
+  EXPECT_EQ(config.calls.max_uploads, 2);
+  EXPECT_EQ(config.calls.max_streams, 5);
+  EXPECT_DOUBLE_EQ(config.calls.upload_idle_timeout_seconds, 0.25);
+  EXPECT_TRUE(ValidateConfig(config).ok());
+  EXPECT_THAT(LoadConfigFile(WriteTemp("callstypo", "calls:\n  max_upload: 2\n"), &config).message(),
+              HasSubstr("unknown key 'calls.max_upload'"));
+  EXPECT_THAT(LoadConfigFile(WriteTemp("callsbad", "calls:\n  max_streams: many\n"), &config)
+                  .message(),
+              HasSubstr("calls.max_streams"));
+  config = ServerConfig();
+  config.calls.max_uploads = 0;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("calls.max_uploads"));
+  config = ServerConfig();
+  config.calls.max_streams = -1;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("calls.max_streams"));
+  config = ServerConfig();
+  config.calls.upload_idle_timeout_seconds = 0;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("calls.upload_idle_timeout_seconds"));
+}
+
 TEST(ConfigTest, DefaultStorePathFollowsTheEnvironment) {
   setenv("EXOMAP_STORE", "/tmp/x.db", 1);
   EXPECT_EQ(DefaultStorePath(), "/tmp/x.db");
