@@ -18,10 +18,12 @@ constexpr int kMaxPageSize = 1000;
 // off): on the merge worker between merges, so that no merge can be running, the session
 // is marked rejected and then deleted as any other. A session whose merge ended meanwhile
 // is deleted as it now is.
-core::Status DeleteAfterInterruptedMerge(ServiceContext& ctx, const std::string& id) {
+core::Status DeleteAfterInterruptedMerge(ServiceContext& ctx, const std::string& id,
+                                         CallDeadline deadline) {
   return ctx.merges->RunExclusive([&]() -> core::Status {
     core::StatusOr<core::SessionSummary> now = ctx.store->GetSessionSummary(id);
     if (!now.ok()) return now.status();
+    EXOMAP_RETURN_IF_ERROR(CheckDeadline(deadline, "the delete of session " + id));
     if (now->state == core::SessionState::kMerging) {
       EXOMAP_RETURN_IF_ERROR(ctx.store->SetSessionState(
           id, core::SessionState::kRejected, "its merge was cut off; deleted by an admin"));
@@ -62,7 +64,7 @@ grpc::Status HandleListSessions(ServiceContext& ctx, const v1::ListSessionsReque
 }
 
 grpc::Status HandleDeleteSession(ServiceContext& ctx, const v1::DeleteSessionRequest& request,
-                                 v1::DeleteSessionResponse* response) {
+                                 CallDeadline deadline, v1::DeleteSessionResponse* response) {
   std::string id;
   if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
   core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
@@ -71,8 +73,11 @@ grpc::Status HandleDeleteSession(ServiceContext& ctx, const v1::DeleteSessionReq
   // whose merge is not running was left so by an interrupted merge and may go.
   const bool interrupted =
       summary->state == core::SessionState::kMerging && !ctx.merges->IsMerging(id);
-  core::Status deleted =
-      interrupted ? DeleteAfterInterruptedMerge(ctx, id) : ctx.store->DeleteSession(id);
+  core::Status deleted = CheckDeadline(deadline, "the delete of session " + id);
+  if (deleted.ok()) {
+    deleted = interrupted ? DeleteAfterInterruptedMerge(ctx, id, deadline)
+                          : ctx.store->DeleteSession(id);
+  }
   if (!deleted.ok()) return ToGrpcStatus(deleted);
   convert::ToProto(*summary, response->mutable_deleted());
   spdlog::info("session {} '{}' deleted", summary->id, ClientText(summary->name));

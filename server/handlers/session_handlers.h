@@ -5,6 +5,7 @@
 
 #include "exomap/v1/admin_service.pb.h"
 #include "exomap/v1/session_service.pb.h"
+#include "server/call_deadline.h"
 #include "server/service_context.h"
 
 namespace exomap::server {
@@ -17,8 +18,9 @@ grpc::Status HandleGetSession(ServiceContext& ctx, const v1::GetSessionRequest& 
 grpc::Status HandleListSessions(ServiceContext& ctx, const v1::ListSessionsRequest& request,
                                 v1::ListSessionsResponse* response);
 
-// AdminService.DeleteSession: removes the session and all its data.
+// AdminService.DeleteSession: removes the session and all its data; nothing once `deadline`
+// has passed.
 grpc::Status HandleDeleteSession(ServiceContext& ctx, const v1::DeleteSessionRequest& request,
-                                 v1::DeleteSessionResponse* response);
+                                 CallDeadline deadline, v1::DeleteSessionResponse* response);
 
 }  // namespace exomap::server

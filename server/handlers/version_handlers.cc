@@ -63,9 +63,11 @@ grpc::Status HandleListVersions(ServiceContext& ctx, const v1::ListVersionsReque
 }
 
 grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& request,
-                            v1::RollbackResponse* response) {
+                            CallDeadline deadline, v1::RollbackResponse* response) {
   core::RollbackResult result;
   core::Status status = ctx.merges->RunExclusive([&]() -> core::Status {
+    EXOMAP_RETURN_IF_ERROR(CheckDeadline(
+        deadline, "the rollback to version " + std::to_string(request.to_version())));
     core::StatusOr<core::RollbackResult> rolled = ctx.maps->Rollback(request.to_version());
     if (!rolled.ok()) return rolled.status();
     result = std::move(rolled).value();
@@ -92,7 +94,7 @@ grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& requ
 }
 
 grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionRequest& request,
-                                  v1::RemergeSessionResponse* response) {
+                                  CallDeadline deadline, v1::RemergeSessionResponse* response) {
   std::string id;
   if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
   core::SessionSummary summary;
@@ -105,6 +107,7 @@ grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionR
           "; only rolled_back or rejected sessions (or one left merging by an interrupted "
           "merge) can be merged again");
     }
+    EXOMAP_RETURN_IF_ERROR(CheckDeadline(deadline, "the remerge of session " + id));
     EXOMAP_RETURN_IF_ERROR(ctx.store->SetSessionState(id, core::SessionState::kReceived, ""));
     summary = std::move(stored).value();
     summary.state = core::SessionState::kReceived;

@@ -3,6 +3,7 @@
 // RetrainVocabulary. The last three run on the merge worker between merges.
 
 #include "exomap/v1/admin_service.grpc.pb.h"
+#include "server/call_deadline.h"
 #include "server/service_context.h"
 
 namespace exomap::server {
@@ -12,12 +13,14 @@ grpc::Status HandleListVersions(ServiceContext& ctx, const v1::ListVersionsReque
                                 v1::ListVersionsResponse* response);
 
 // Moves the head back, reloads the merge index and publishes the version to queries.
+// Nothing is rolled back once `deadline` has passed (it waits for a running merge).
 grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& request,
-                            v1::RollbackResponse* response);
+                            CallDeadline deadline, v1::RollbackResponse* response);
 
-// Sets a rolled-back or rejected session back to received and queues its merge.
+// Sets a rolled-back or rejected session back to received and queues its merge; nothing
+// changes once `deadline` has passed.
 grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionRequest& request,
-                                  v1::RemergeSessionResponse* response);
+                                  CallDeadline deadline, v1::RemergeSessionResponse* response);
 
 // Trains a new vocabulary and re-indexes every keyframe.
 grpc::Status HandleRetrainVocabulary(ServiceContext& ctx,

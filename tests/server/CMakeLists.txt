@@ -32,3 +32,11 @@ add_test(NAME server_security_py COMMAND /usr/bin/python3 -u
   ${CMAKE_CURRENT_SOURCE_DIR}/security_test.py -v)
 set_tests_properties(server_security_py PROPERTIES TIMEOUT 900 ENVIRONMENT
   "EXOMAPD=$<TARGET_FILE:exomapd>;EXOMAP_CLI=$<TARGET_FILE:exomap>;EXOMAP_PROTO_DIR=${CMAKE_SOURCE_DIR}/proto;EXOMAP_PY_GEN_DIR=${CMAKE_CURRENT_BINARY_DIR}/security_py_gen")
+
+# Bounds on calls at once and on idle uploads, against a real exomapd with the stock Python
+# grpcio client (the daemon helpers come from security_test.py).
+add_test(NAME server_call_limits_py COMMAND /usr/bin/python3 -u
+  ${CMAKE_CURRENT_SOURCE_DIR}/call_limits_test.py -v)
+set_tests_properties(server_call_limits_py PROPERTIES TIMEOUT 600 ENVIRONMENT
+  "EXOMAPD=$<TARGET_FILE:exomapd>;EXOMAP_PROTO_DIR=${CMAKE_SOURCE_DIR}/proto;EXOMAP_PY_GEN_DIR=${CMAKE_CURRENT_BINARY_DIR}/call_limits_py_gen")
+exomap_add_test(server_admin_deadline_test SOURCES admin_deadline_test.cc LIBS exomap_server)
