@@ -4,16 +4,25 @@ include(GoogleTest)
 
 # exomap_add_test(NAME SOURCES ... LIBS ... [DATA_TESTS pattern...] [FIXTURE_BAG_TESTS pattern...]):
 # one GoogleTest executable, discovered by ctest.
-# Tests find the source tree (and ../shared/data beside it) through EXOMAP_SOURCE_DIR.
+# Tests find the source tree through EXOMAP_SOURCE_DIR and the real-data folder through
+# EXOMAP_DATA_DIR (exomap::testing::RealData() in tests/missing_data.h).
 # DATA_TESTS: gtest filter patterns (Suite.Name, * as wildcard) of the tests that need that
 # real data; they get the ctest label `data`, skip naming the missing path when it is
 # absent, and deploy/test.sh fails when one skips while that data exists.
 # FIXTURE_BAG_TESTS: tests that also need the ROS 2 bags tests/import/fixtures generates
 # from it (node and its npm packages): labels `data` and `fixture_bags`.
-# Where the data tests look for the real data, written for deploy/test.sh so that only the
-# tests know the path.
-set(EXOMAP_TEST_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data")
-file(WRITE "${CMAKE_BINARY_DIR}/tests/data_dir.txt" "${EXOMAP_TEST_DATA_DIR}\n")
+
+# The real-data folder: the public recordings and maps the data tests, the benchmarks and
+# exomap-sim read (not shipped; docs/benchmarks.md, "Real data"). Every test and benchmark
+# gets it as the compile definition EXOMAP_DATA_DIR (absolute and normalised: CMake makes a
+# relative -D value absolute from the working directory, any other relative value is taken
+# from the source tree), exomap-sim as the default of --data, and deploy/test.sh reads it
+# from build/tests/data_dir.txt.
+set(EXOMAP_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Folder of the real recordings the data tests and benchmarks read (docs/benchmarks.md)")
+get_filename_component(EXOMAP_DATA_DIR_ABS "${EXOMAP_DATA_DIR}" ABSOLUTE
+  BASE_DIR "${CMAKE_SOURCE_DIR}")
+file(WRITE "${CMAKE_BINARY_DIR}/tests/data_dir.txt" "${EXOMAP_DATA_DIR_ABS}\n")
 
 # One main for every test executable (tests/gtest_main.cc): a test that skipped itself exits
 # 77, any failure 1. ctest's own "[  SKIPPED ]" pattern is replaced by a text no test prints,
@@ -29,7 +38,8 @@ function(exomap_add_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock exomap_gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE
-    EXOMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EXOMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    EXOMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EXOMAP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    EXOMAP_DATA_DIR="${EXOMAP_DATA_DIR_ABS}")
   set(labelled ${T_DATA_TESTS} ${T_FIXTURE_BAG_TESTS})
   if(NOT labelled)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${EXOMAP_GTEST_PROPERTIES})
@@ -67,7 +77,8 @@ function(exomap_add_benchmark name)
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   target_compile_definitions(${name} PRIVATE
-    EXOMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EXOMAP_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    EXOMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" EXOMAP_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    EXOMAP_DATA_DIR="${EXOMAP_DATA_DIR_ABS}")
 endfunction()
 
 add_subdirectory(architecture)

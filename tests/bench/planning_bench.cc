@@ -29,6 +29,7 @@
 #include "core/planning/grid_astar.h"
 #include "core/planning/prm_builder.h"
 #include "core/planning/roadmap.h"
+#include "tests/missing_data.h"
 
 namespace exomap::core::planning {
 namespace {
@@ -61,8 +62,8 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 NavigationGrid LoadWillow() {
-  const cv::Mat image = cv::imread(EXOMAP_SOURCE_DIR "/../shared/data/worlds/willow/willow-full-0.05.pgm",
-                                   cv::IMREAD_GRAYSCALE);
+  const cv::Mat image = cv::imread(
+      (exomap::testing::RealData() / "worlds/willow/willow-full-0.05.pgm").string(), cv::IMREAD_GRAYSCALE);
   terrain::GridGeometry g;
   g.resolution = 0.05;
   g.width = image.cols;

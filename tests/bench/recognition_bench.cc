@@ -3,9 +3,10 @@
 // every keyframe in the same run; add/remove cost; BoW transform; vocabulary loading.
 //
 // Keyframes are made from real ORB descriptors (the 96 EuRoC V1_01_start images, the loop
-// pairs and the 10 TUM images; synthetic textured images when ../shared/data is absent):
-// each keyframe mixes two real images' descriptors with a few bits flipped per descriptor,
-// so word frequencies follow real images. Run:  build/bench/recognition_bench
+// pairs and the 10 TUM images of the real-data folder, EXOMAP_DATA_DIR, see
+// docs/benchmarks.md; synthetic textured images without them): each keyframe mixes two
+// real images' descriptors with a few bits flipped per descriptor, so word frequencies
+// follow real images. Run:  build/bench/recognition_bench
 
 #include <benchmark/benchmark.h>
 
@@ -55,7 +56,7 @@ const std::vector<cv::Mat>& BaseDescriptors() {
       const cv::Mat img = cv::imread(f.string(), cv::IMREAD_GRAYSCALE);
       if (!img.empty()) out.push_back(ExtractOrb(img)->descriptors);
     }
-    for (uint64_t s = 0; out.size() < 100; ++s) {  // no shared data: synthetic images
+    for (uint64_t s = 0; out.size() < 100; ++s) {  // no real data: synthetic images
       out.push_back(ExtractOrb(testing::TexturedImage(1000 + s))->descriptors);
     }
     return out;
@@ -323,7 +324,7 @@ void BM_LoadDbow2Yaml(benchmark::State& state) {
       state.range(0) == 0 ? "kimera_small_voc_k9L3.yml.gz" : "slambook_orb_k10L5_tum10img.yml.gz";
   const fs::path path = testing::DataDir() / "vocabulary" / name;
   if (!fs::exists(path)) {
-    state.SkipWithError("shared data absent");
+    state.SkipWithError(("real data missing: " + path.string()).c_str());
     return;
   }
   for (auto _ : state) {

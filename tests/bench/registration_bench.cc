@@ -1,6 +1,6 @@
 // Registration stage timings: SIFT (and ORB as the baseline) per image, matching, PnP-RANSAC,
 // refinement, stereo depth, feature blobs. Uses the real EuRoC loop pair img_0 <- img_1 when
-// ../shared/data is present, else a synthetic textured plane.
+// the real-data folder (EXOMAP_DATA_DIR, see docs/benchmarks.md) has it, else a synthetic textured plane.
 //   build-<you>/bench/registration_bench
 
 #include <benchmark/benchmark.h>
@@ -13,6 +13,7 @@
 #include "core/registration/pnp_registration.h"
 #include "core/registration/stereo_depth.h"
 #include "tests/core/registration/synthetic_scene.h"
+#include "tests/missing_data.h"
 
 namespace reg = exomap::core::registration;
 namespace fs = std::filesystem;
@@ -30,7 +31,7 @@ struct Fixture {
 };
 
 bool LoadEuroc(Fixture* f) {
-  const fs::path data = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data" / "euroc_images";
+  const fs::path data = exomap::testing::RealData() / "euroc_images";
   const fs::path pairs = data / "loop_pairs";
   if (!fs::exists(pairs / "left_img_0.png")) return false;
   reg::StereoCalibration c;

@@ -1,6 +1,6 @@
 // SQLite store: upload throughput and GetBlob latency, cached against uncached, for real
-// 640x480 RGB-D keyframes (../shared/data/rgbd_frames/kinect5; synthetic bytes of the same
-// sizes when the data is absent). The database lives in the build tree, on a real disk, so
+// 640x480 RGB-D keyframes (rgbd_frames/kinect5 in the real-data folder, EXOMAP_DATA_DIR, see
+// docs/benchmarks.md; synthetic bytes of the same sizes when the data is absent). The database lives in the build tree, on a real disk, so
 // that synchronous=FULL pays its fsync.
 //
 //   build-x/bench/store_bench --benchmark_counters_tabular=true
@@ -14,6 +14,7 @@
 
 #include "storage/session_digest.h"
 #include "storage/sqlite_store.h"
+#include "tests/missing_data.h"
 
 namespace exomap::storage {
 namespace {
@@ -30,7 +31,7 @@ std::string ReadFile(const fs::path& path) {
 // Five real keyframes: colour PNG as recorded, depth re-encoded as 16-bit PNG, and a cloud
 // back-projected from every 4th depth pixel (up to 19,200 points).
 std::vector<core::Keyframe> LoadKeyframes() {
-  const fs::path dir = fs::path(EXOMAP_SOURCE_DIR) / "../shared/data/rgbd_frames/kinect5";
+  const fs::path dir = exomap::testing::RealData() / "rgbd_frames/kinect5";
   std::vector<core::Keyframe> frames;
   for (int i = 1; i <= 5; ++i) {
     core::Keyframe k;
@@ -49,7 +50,7 @@ std::vector<core::Keyframe> LoadKeyframes() {
     }
     frames.push_back(std::move(k));
   }
-  if (frames.empty()) {  // no shared data: random bytes of typical sizes
+  if (frames.empty()) {  // no real data: random bytes of typical sizes
     std::mt19937 rng(1);
     auto bytes = [&](size_t n) {
       std::string s(n, '\0');

@@ -12,12 +12,13 @@
 #include "core/terrain/merged_elevation.h"
 #include "core/terrain/overhang_filter.h"
 #include "tests/core/terrain/scene.h"
+#include "tests/missing_data.h"
 
 namespace exomap::core::terrain {
 namespace {
 
 const std::filesystem::path kWillow =
-    std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data/worlds/willow/willow-full-0.05.pgm";
+    exomap::testing::RealData() / "worlds/willow/willow-full-0.05.pgm";
 
 struct Building {
   std::vector<Eigen::Vector3f> points;
@@ -57,7 +58,7 @@ const Building& Willow() {
 
 bool Missing(benchmark::State& state) {
   if (!Willow().points.empty()) return false;
-  state.SkipWithError("Willow map absent under ../shared/data");
+  state.SkipWithError(("Willow map absent or unreadable: " + kWillow.string()).c_str());
   return true;
 }
 

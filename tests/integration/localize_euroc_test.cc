@@ -2,7 +2,7 @@
 // corrected ground truth as odometry, depth from stereo) make the map; the next 16 frames,
 // imported the same way and never uploaded, are localized against it. The map session is
 // the map frame and keeps its uploaded poses, so a query's truth is its own vertex pose.
-// Skips when the real-data folder beside the checkout is absent.
+// Skips when the real-data folder (EXOMAP_DATA_DIR, see docs/benchmarks.md) lacks them.
 
 #include <gtest/gtest.h>
 
@@ -17,7 +17,7 @@ namespace exomap::testing {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const fs::path kData = exomap::testing::RealData();
 
 CommandResult Import(const fs::path& out, const std::string& frames) {
   return RunBinary("exomap", {"bundle", "import", "euroc",

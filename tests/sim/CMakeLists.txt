@@ -19,7 +19,8 @@ target_link_libraries(exomap_sim PUBLIC
 add_executable(exomap-sim exomap_sim_main.cc)
 target_link_libraries(exomap-sim PRIVATE exomap_sim CLI11::CLI11)
 target_compile_definitions(exomap-sim PRIVATE
-  EXOMAP_SIM_SCENARIOS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+  EXOMAP_SIM_SCENARIOS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios"
+  EXOMAP_DATA_DIR="${EXOMAP_DATA_DIR_ABS}")  # the default of --data
 
 # --- simB (append-only block): importers, top view, photo textures, TUM trajectories ---
 target_sources(exomap_sim PRIVATE

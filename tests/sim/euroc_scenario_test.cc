@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io/ply.h"
+#include "tests/missing_data.h"
 #include "tests/sim/changes.h"
 #include "tests/sim/world.h"
 
@@ -17,7 +18,7 @@ namespace exomap::sim {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const fs::path kData = exomap::testing::RealData();
 const fs::path kScenario = fs::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/euroc";
 
 fs::path TempDir(const std::string& name) {
@@ -27,7 +28,8 @@ fs::path TempDir(const std::string& name) {
   return d;
 }
 
-// Skips the calling test, saying why, when the real EuRoC data is not beside the checkout.
+// Skips the calling test, saying why, when the real-data folder (EXOMAP_DATA_DIR, see
+// docs/benchmarks.md) lacks the EuRoC files.
 #define SKIP_WITHOUT_EUROC_DATA()                                                       \
   do {                                                                                  \
     auto spec_ = LoadEurocSpec(kScenario);                                              \

@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string name, out, scenarios = EXOMAP_SIM_SCENARIOS_DIR, world, walk, changes;
   std::string session_name = "sim walk";
-  std::string data = "../shared/data";
+  std::string data = EXOMAP_DATA_DIR;  // the real-data folder the build was configured with
   uint64_t seed = 1;
   int width = 640, height = 480;
   bool stereo = false;
@@ -142,7 +142,8 @@ int main(int argc, char** argv) {
   sc->add_option("--out", out, "output directory")->required();
   sc->add_option("--seed", seed, "random seed");
   sc->add_option("--scenarios", scenarios, "folder holding the scenario folders");
-  sc->add_option("--data", data, "euroc: folder with euroc_groundtruth/ and euroc_estimates/");
+  sc->add_option("--data", data, "euroc: folder with euroc_groundtruth/ and euroc_estimates/")
+      ->capture_default_str();
 
   auto* wk = app.add_subcommand("walk", "simulate one walk in a world");
   wk->add_option("--world", world, "world YAML")->required();

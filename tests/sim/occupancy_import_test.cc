@@ -6,14 +6,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/missing_data.h"
 #include "tests/sim/import/place_labels.h"
 #include "tests/sim/world.h"
 
 namespace exomap::sim {
 namespace {
 
-const std::filesystem::path kData =
-    std::filesystem::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const std::filesystem::path kData = exomap::testing::RealData();
 
 // A P2 image from rows of '#' (occupied, 0) and '.' (free, 254).
 std::string AsciiPgm(const std::vector<std::string>& rows) {
@@ -136,10 +136,8 @@ TEST(PlaceLabelsTest, ParsesListsAndRejectsBadRectangles) {
 
 TEST(OccupancyImportTest, WillowBuildingImportsWithLabels) {
   const auto pgm = kData / "worlds" / "willow" / "willow-full-0.05.pgm";
-  if (!std::filesystem::exists(pgm)) {
-    GTEST_SKIP() << "real data not found: " << pgm.string()
-                 << " (../shared/data beside the checkout); skipping the Willow import";
-  }
+  const std::string missing = exomap::testing::MissingData({pgm});
+  if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the Willow import";
   OccupancyImportOptions opt;
   opt.labels = std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/willow/labels.yaml";
   opt.min_component_cells = 4;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/missing_data.h"
 #include "tests/sim/import/mini_xml.h"
 #include "tests/sim/world.h"
 
@@ -13,7 +14,7 @@ namespace exomap::sim {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const fs::path kData = exomap::testing::RealData();
 
 // A fresh temporary folder per test.
 fs::path TempDir(const std::string& name) {
@@ -147,10 +148,8 @@ TEST(SdfImportTest, MalformedInputNamesFileAndLine) {
 
 TEST(SdfImportTest, Turtlebot3HouseImportsWallsFurnitureAndLabels) {
   const fs::path world = kData / "worlds/turtlebot3_house/worlds/turtlebot3_house.world";
-  if (!fs::exists(world)) {
-    GTEST_SKIP() << "real data not found: " << world.string()
-                 << " (../shared/data beside the checkout); skipping the house import";
-  }
+  const std::string missing = exomap::testing::MissingData({world});
+  if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the house import";
   SdfImportOptions opt;
   opt.labels = fs::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/house/labels.yaml";
   auto res = ImportSdfWorld(world, opt);

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/missing_data.h"
 #include "tests/sim/renderer.h"
 #include "tests/sim/texture.h"
 #include "tests/sim/world.h"
@@ -16,7 +17,7 @@ namespace exomap::sim {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kData = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const fs::path kData = exomap::testing::RealData();
 
 fs::path TempDir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("exomap_photo_test_" + name + "_" +
@@ -92,10 +93,8 @@ TEST(PhotoTexturesTest, ClearErrorsForMissingEmptyOrBrokenFolders) {
 
 TEST(PhotoTexturesTest, RealPhotoWallsGiveOrbFeatures) {
   const fs::path photos = kData / "tum_images";
-  if (!fs::exists(photos)) {
-    GTEST_SKIP() << "real data not found: " << photos.string()
-                 << " (../shared/data beside the checkout); skipping the photo-wall check";
-  }
+  const std::string missing = exomap::testing::MissingData({photos});
+  if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the photo-wall check";
   World w = BoxRoom("");
   PhotoTextureOptions opt;
   opt.max_images = 4;

@@ -6,10 +6,12 @@
 #include <filesystem>
 #include <sstream>
 
+#include "tests/missing_data.h"
+
 namespace exomap::sim {
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const std::filesystem::path kData = exomap::testing::RealData();
 
 TEST(TumIoTest, ParsesCommentsHeaderAndScientificNumbers) {
   std::istringstream in(
@@ -83,10 +85,8 @@ TEST(TumIoTest, InterpolatesLinearlyAndSlerps) {
 }
 
 TEST(TumIoTest, ReadsRealEurocFilesWithTheirPathLengths) {
-  if (!std::filesystem::exists(kData / "euroc_groundtruth")) {
-    GTEST_SKIP() << "real data not found: " << (kData / "euroc_groundtruth").lexically_normal().string()
-                 << " (../shared/data beside the checkout); skipping the EuRoC check";
-  }
+  const std::string missing = exomap::testing::MissingData({kData / "euroc_groundtruth"});
+  if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the EuRoC check";
   auto gt = ReadTum(kData / "euroc_groundtruth" / "V1_02_medium.txt");
   ASSERT_TRUE(gt.ok()) << gt.status().ToString();
   EXPECT_NEAR(PathLength(*gt), 75.9, 1.0);  // paper's Table I

@@ -7,6 +7,8 @@
 #include <iostream>
 #include <random>
 
+#include "tests/missing_data.h"
+
 namespace exomap::core {
 namespace {
 
@@ -219,12 +221,11 @@ TEST(TrajectoryMetricsTest, RejectsBadOptionsAndTooFewPairs) {
 }
 
 TEST(TrajectoryMetricsTest, RealVislamEstimateOnEurocV101HasPlausibleError) {
-  const std::filesystem::path data = std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data";
+  const std::filesystem::path data = exomap::testing::RealData();
   const auto est_path = data / "euroc_estimates/vislam_V1_01_run0.txt";
   const auto gt_path = data / "euroc_groundtruth/V1_01_easy.txt";
-  if (!std::filesystem::exists(est_path) || !std::filesystem::exists(gt_path)) {
-    GTEST_SKIP() << "real data absent: " << est_path << " or " << gt_path;
-  }
+  const std::string missing = exomap::testing::MissingData({est_path, gt_path});
+  if (!missing.empty()) GTEST_SKIP() << missing;
   auto est = ReadTum(est_path);
   auto gt = ReadTum(gt_path);
   ASSERT_TRUE(est.ok()) << est.status().ToString();

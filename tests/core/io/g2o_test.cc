@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/missing_data.h"
+
 namespace exomap::core {
 namespace {
 
@@ -129,9 +131,8 @@ TEST(G2oTest, DoesNotCheckGraphConsistency) {
 }
 
 TEST(G2oTest, ParsesTheParkingGarageBenchmark) {
-  const std::filesystem::path path =
-      std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data/pose_graphs/parking-garage.g2o";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  const std::filesystem::path path = exomap::testing::RealData() / "pose_graphs/parking-garage.g2o";
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   std::ifstream in(path);
   StatusOr<G2oGraph> graph = ParseG2o(in, path.filename().string());
   ASSERT_TRUE(graph.ok()) << graph.status().ToString();

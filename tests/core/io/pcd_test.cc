@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 
+#include "tests/missing_data.h"
+
 namespace exomap::core {
 namespace {
 
@@ -116,8 +118,8 @@ TEST(PcdTest, CompressedRawSizesBeyondWhatTheDataCanHoldAreRefused) {
 }
 
 TEST(PcdTest, ReadsTheRealCompressedScans) {
-  const auto path = std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data/terrain/samp11-utm.pcd";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  const std::filesystem::path path = exomap::testing::RealData() / "terrain/samp11-utm.pcd";
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   const auto cloud = ReadPcd(path);
   ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
   EXPECT_EQ(cloud->size(), 38010u);  // the file's POINTS

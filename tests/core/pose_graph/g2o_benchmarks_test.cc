@@ -1,4 +1,5 @@
-// The optimiser on the standard 3D pose-graph benchmarks in ../shared/data/pose_graphs/.
+// The optimiser on the standard 3D pose-graph benchmarks in pose_graphs/ of the real-data
+// folder (EXOMAP_DATA_DIR, see docs/benchmarks.md).
 //
 // Reference costs. Our cost is Ceres' ½Σ‖r‖² with the files' information applied to
 // (translation, rotation vector), the convention of Ceres' pose_graph_3d example (see
@@ -37,7 +38,7 @@ class G2oBenchmarkTest : public ::testing::TestWithParam<Benchmark> {};
 TEST_P(G2oBenchmarkTest, ReachesKnownCost) {
   const Benchmark& b = GetParam();
   const std::filesystem::path path = PoseGraphFile(b.file);
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   StatusOr<G2oGraph> file = LoadG2oFile(path);
   ASSERT_TRUE(file.ok()) << file.status().ToString();
   PoseGraph graph;
@@ -58,7 +59,7 @@ INSTANTIATE_TEST_SUITE_P(Files, G2oBenchmarkTest,
 
 TEST(G2oBenchmarkTest, GarageFromOdometryReachesTheSameOptimum) {
   const std::filesystem::path path = PoseGraphFile("parking-garage.g2o");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   StatusOr<G2oGraph> file = LoadG2oFile(path);
   ASSERT_TRUE(file.ok()) << file.status().ToString();
   PoseGraph graph;

@@ -1,5 +1,6 @@
 #pragma once
-// Loading the standard benchmark graphs of ../shared/data/pose_graphs/ into a PoseGraph.
+// Loading the standard benchmark graphs of pose_graphs/ in the real-data folder
+// (EXOMAP_DATA_DIR, see docs/benchmarks.md) into a PoseGraph.
 
 #include <filesystem>
 #include <fstream>
@@ -7,11 +8,12 @@
 
 #include "core/io/g2o.h"
 #include "core/pose_graph/pose_graph.h"
+#include "tests/missing_data.h"
 
 namespace exomap::core::testing {
 
 inline std::filesystem::path PoseGraphFile(const std::string& name) {
-  return std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data/pose_graphs" / name;
+  return exomap::testing::RealData() / "pose_graphs" / name;
 }
 
 inline StatusOr<G2oGraph> LoadG2oFile(const std::filesystem::path& path) {

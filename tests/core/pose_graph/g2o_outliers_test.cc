@@ -27,7 +27,7 @@ std::vector<Vertex> Solve(const G2oGraph& file, const std::vector<Edge>& edges, 
 
 TEST(G2oOutliersTest, TorusWithTenPercentWrongLoopsRecoversWithCauchy) {
   const std::filesystem::path path = testing::PoseGraphFile("torus3D.g2o");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   StatusOr<G2oGraph> file = testing::LoadG2oFile(path);
   ASSERT_TRUE(file.ok()) << file.status().ToString();
   const std::vector<Vertex> clean = Solve(*file, file->edges, false);

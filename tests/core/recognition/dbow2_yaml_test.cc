@@ -65,7 +65,7 @@ double MeanDistanceToWords(const Vocabulary& voc) {
 
 TEST(Dbow2YamlTest, KimeraVocabularyLoadsAsDbow2WroteIt) {
   const std::string path = VocabularyPath("kimera_small_voc_k9L3.yml.gz");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   StatusOr<Dbow2YamlResult> r = LoadDbow2YamlVocabulary(path);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_FALSE(r->converted_from_early_dbow3);
@@ -86,7 +86,7 @@ TEST(Dbow2YamlTest, KimeraVocabularyLoadsAsDbow2WroteIt) {
 
 TEST(Dbow2YamlTest, EarlyDbow3LayoutIsDetectedAndConverted) {
   const std::string path = VocabularyPath("slambook_orb_k10L5_tum10img.yml.gz");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   StatusOr<Dbow2YamlResult> r = LoadDbow2YamlVocabulary(path);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->converted_from_early_dbow3);
@@ -107,7 +107,7 @@ TEST(Dbow2YamlTest, EarlyDbow3LayoutIsDetectedAndConverted) {
 
 TEST(Dbow2YamlTest, EarlyDbow3LayoutCanBeRefused) {
   const std::string path = VocabularyPath("slambook_orb_k10L5_tum10img.yml.gz");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  if (const auto missing = exomap::testing::MissingData({path}); !missing.empty()) GTEST_SKIP() << missing;
   Dbow2YamlOptions options;
   options.convert_early_dbow3 = false;
   StatusOr<Dbow2YamlResult> r = LoadDbow2YamlVocabulary(path, options);

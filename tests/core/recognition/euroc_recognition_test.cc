@@ -79,8 +79,9 @@ void ExpectLoopPairsRankFirst(const Vocabulary& voc) {
 
 TEST(EurocRecognitionTest, LoopPairsRankFirstWithVocabularyTrainedOnTheStartFrames) {
   if (!Frames().ok) {
-    GTEST_SKIP() << "shared data absent: " << DataDir() / "euroc_images"
-                 << " (V1_01_start/cam0/data with 48 frames, loop_pairs/left_img_0..3.png)";
+    GTEST_SKIP() << "real data missing: " << DataDir() / "euroc_images"
+                 << " (V1_01_start/cam0/data with 48 frames, loop_pairs/left_img_0..3.png; the "
+                    "real-data folder, EXOMAP_DATA_DIR, see docs/benchmarks.md)";
   }
   VocabularyTrainingOptions options;  // k = 10, L = 4: up to 10,000 words
   StatusOr<VocabularyTrainingResult> r = TrainVocabulary(Frames().start_descriptors, options);
@@ -90,10 +91,11 @@ TEST(EurocRecognitionTest, LoopPairsRankFirstWithVocabularyTrainedOnTheStartFram
 
 TEST(EurocRecognitionTest, LoopPairsRankFirstWithKimeraVocabulary) {
   const fs::path voc = DataDir() / "vocabulary" / "kimera_small_voc_k9L3.yml.gz";
-  if (!fs::exists(voc)) GTEST_SKIP() << "shared data absent: " << voc;
+  if (const auto missing = exomap::testing::MissingData({voc}); !missing.empty()) GTEST_SKIP() << missing;
   if (!Frames().ok) {
-    GTEST_SKIP() << "shared data absent: " << DataDir() / "euroc_images"
-                 << " (V1_01_start/cam0/data with 48 frames, loop_pairs/left_img_0..3.png)";
+    GTEST_SKIP() << "real data missing: " << DataDir() / "euroc_images"
+                 << " (V1_01_start/cam0/data with 48 frames, loop_pairs/left_img_0..3.png; the "
+                    "real-data folder, EXOMAP_DATA_DIR, see docs/benchmarks.md)";
   }
   StatusOr<Dbow2YamlResult> r = LoadDbow2YamlVocabulary(voc.string());
   ASSERT_TRUE(r.ok()) << r.status().ToString();

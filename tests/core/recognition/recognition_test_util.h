@@ -1,16 +1,18 @@
 #pragma once
-// Shared helpers of the recognition tests: the shared data folder and synthetic images.
+// Shared helpers of the recognition tests: the real-data folder and synthetic images.
 
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "tests/missing_data.h"
+
 namespace exomap::core::recognition::testing {
 
-// ../shared/data beside the source tree (absent in a fresh clone).
+// The real-data folder (EXOMAP_DATA_DIR, see docs/benchmarks.md; absent in a fresh clone).
 inline std::filesystem::path DataDir() {
-  return std::filesystem::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+  return exomap::testing::RealData();
 }
 
 // A 640x480 grey image of random filled shapes and noise: plenty of ORB corners, and a

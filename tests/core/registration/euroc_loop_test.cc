@@ -1,5 +1,5 @@
 // Real EuRoC V1_01 loop closures: stereo depth + SIFT + PnP-RANSAC + refinement against the
-// corrected ground truth. Skips when ../shared/data is absent.
+// corrected ground truth. Skips when the real-data folder (EXOMAP_DATA_DIR, see docs/benchmarks.md) lacks it.
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kData = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
+const fs::path kData = exomap::testing::RealData();
 
 // Reads one EuRoC sensor.yaml: intrinsics, radtan distortion and T_BS (camera in body).
 bool ReadEurocCamera(const fs::path& file, cv::Matx33d* K, cv::Mat* dist, Eigen::Isometry3d* T_BS,

@@ -1,5 +1,5 @@
 // The overhang filter on real airborne scans with a ground-only reference (ISPRS filter
-// test, ../shared/data/terrain/): the reference's ground points must survive; the test
+// test, terrain/ in the real-data folder, EXOMAP_DATA_DIR, see docs/benchmarks.md): the reference's ground points must survive; the test
 // prints how many non-ground points survive too (roofs and canopy with no ground seen
 // beneath them in the same cell are not overhangs to this filter). Skips without the data.
 
@@ -11,11 +11,12 @@
 
 #include "core/io/pcd.h"
 #include "core/terrain/overhang_filter.h"
+#include "tests/missing_data.h"
 
 namespace exomap::core::terrain {
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(EXOMAP_SOURCE_DIR) / "../shared/data/terrain";
+const std::filesystem::path kData = exomap::testing::RealData() / "terrain";
 
 struct FloatKey {
   size_t operator()(const Eigen::Vector3f& p) const {
@@ -74,7 +75,7 @@ SampleResult FilterSample(const std::string& name, const TerrainOptions& options
 }
 
 TEST(TerrainDataTest, OverhangFilterKeepsTheGroundReference) {
-  if (!std::filesystem::exists(kData)) GTEST_SKIP() << "shared data absent: " << kData;
+  if (const auto missing = exomap::testing::MissingData({kData}); !missing.empty()) GTEST_SKIP() << missing;
   SampleResult total;
   for (const char* name : {"samp11-utm", "samp12-utm", "samp21-utm", "samp22-utm", "samp23-utm", "samp24-utm",
                            "samp31-utm", "samp41-utm", "samp42-utm", "samp51-utm", "samp52-utm", "samp53-utm",

@@ -1,8 +1,9 @@
 # The `euroc` scenario (exomap-sim scenario euroc --data DIR): the six EuRoC V1/V2 flights
 # walked as six sessions in one room. V1 is day 1, V2 day 2 (day2_changes.yaml applies
-# before V2_01). Paths are relative to the data folder (default ../shared/data): the real
-# ground truth is the true base (IMU) trajectory; the real drifting estimate's relative
-# motion between keyframe times gives the odometry edges and T_m_b.
+# before V2_01). Paths are relative to the data folder (--data; default the real-data
+# folder EXOMAP_DATA_DIR, see docs/benchmarks.md): the real ground truth is the true base
+# (IMU) trajectory; the real drifting estimate's relative motion between keyframe times
+# gives the odometry edges and T_m_b.
 world: world.yaml
 sessions:
   - {name: V1_01, groundtruth: euroc_groundtruth/V1_01_easy.txt,

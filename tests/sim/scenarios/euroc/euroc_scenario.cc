@@ -112,14 +112,19 @@ core::StatusOr<EurocSpec> LoadEurocSpec(const fs::path& dir) {
 }
 
 core::Status CheckEurocData(const EurocSpec& spec, const fs::path& data_dir) {
+  if (data_dir.empty()) {
+    return core::InvalidArgument("no EuRoC data folder given: pass --data DIR where DIR holds "
+                                 "euroc_groundtruth/ and euroc_estimates/");
+  }
   for (const EurocSession& s : spec.sessions) {
     for (const fs::path& rel : {s.groundtruth, s.estimate}) {
       if (!fs::exists(data_dir / rel)) {
         return core::NotFound("EuRoC data missing: " + (data_dir / rel).string() +
                               " does not exist. The euroc scenario needs the real EuRoC ground "
                               "truth and estimates; pass --data DIR where DIR holds "
-                              "euroc_groundtruth/ and euroc_estimates/ (default ../shared/data, "
-                              "relative to the current directory)");
+                              "euroc_groundtruth/ and euroc_estimates/ (exomap-sim's default is the "
+                              "real-data folder EXOMAP_DATA_DIR the build was configured with, "
+                              "see docs/benchmarks.md)");
       }
     }
   }

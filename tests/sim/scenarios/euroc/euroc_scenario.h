@@ -37,7 +37,9 @@ struct EurocSpec {
 
 // How to run it.
 struct EurocRunOptions {
-  std::filesystem::path data_dir = "../shared/data";  // holds euroc_groundtruth/, euroc_estimates/
+  // Holds euroc_groundtruth/ and euroc_estimates/; required (exomap-sim's --data defaults to
+  // the real-data folder, EXOMAP_DATA_DIR, see docs/benchmarks.md).
+  std::filesystem::path data_dir;
   std::filesystem::path scenario_dir;  // folder of euroc.yaml; required
   uint64_t seed = 1;
   int width = 0, height = 0;      // > 0 overrides the file

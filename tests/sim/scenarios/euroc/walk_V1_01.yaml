@@ -1,4 +1,6 @@
 # The real EuRoC V1_01 ground truth as a trajectory walk (for `exomap-sim walk` and
-# `render-map`), assuming the data folder ../shared/data beside the checkout.
+# `render-map`). The trajectory path is relative to this file and holds only for the default
+# real-data folder (EXOMAP_DATA_DIR, see docs/benchmarks.md); with another one, use a copy of
+# this file that names euroc_groundtruth/V1_01_easy.txt there.
 trajectory: ../../../../../shared/data/euroc_groundtruth/V1_01_easy.txt
 transform: {translation: [0, 0, 0], yaw_deg: 0}

@@ -1,5 +1,5 @@
 # The EuRoC MAV motion-capture ("Vicon") room, furnished for the six V1/V2 sequences.
-# World frame = the Vicon frame of ../shared/data/euroc_groundtruth/ (z up, floor at 0).
+# World frame = the Vicon frame of euroc_groundtruth/ in the real-data folder (z up, floor at 0).
 # The real trajectories stay within x -3.8 .. 2.3 m, y -2.5 .. 3.5 m, z 0.6 .. 2.9 m;
 # furniture inside that area is low (mattresses, crates), tall things stand outside it.
 name: euroc_vicon_room

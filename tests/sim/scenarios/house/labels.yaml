@@ -1,5 +1,6 @@
-# Place labels for the TurtleBot3 house (../shared/data/worlds/turtlebot3_house/worlds/
-# turtlebot3_house.world imported as is: the world frame is the SDF world frame).
+# Place labels for the TurtleBot3 house (worlds/turtlebot3_house/worlds/turtlebot3_house.world
+# of the real-data folder, EXOMAP_DATA_DIR, see docs/benchmarks.md, imported as is: the
+# world frame is the SDF world frame).
 # Labelled rectangles {label, name, min: [x, y], max: [x, y]}, read off the wall poses.
 rooms:
   - {label: living_room, name: living_room, min: [2.4, -0.1], max: [7.4, 5.2]}

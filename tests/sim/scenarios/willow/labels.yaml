@@ -1,6 +1,7 @@
-# Place labels for the Willow Garage occupancy map (../shared/data/worlds/willow/
-# willow-full-0.05.pgm imported with resolution 0.05, origin [0, 0] = lower-left corner,
-# --occupied 0.4: this map's walls are grey, many of them lighter than ROS's 0.65).
+# Place labels for the Willow Garage occupancy map (worlds/willow/willow-full-0.05.pgm of
+# the real-data folder, EXOMAP_DATA_DIR, see docs/benchmarks.md, imported with resolution
+# 0.05, origin [0, 0] = lower-left corner, --occupied 0.4: this map's walls are grey, many
+# of them lighter than ROS's 0.65).
 # Each entry is a labelled rectangle in metres: {label, name, min: [x, y], max: [x, y]}.
 # Drawn by eye on the map; the first rectangle containing a point gives its label.
 rooms:
