@@ -22,6 +22,7 @@
 #include "client/exomap_client.h"
 #include "client/navigation_client.h"
 #include "core/io/tum.h"
+#include "core/planning/planner_options.h"
 #include "core/registration/features.h"
 #include "core/registration/pnp_registration.h"
 #include "core/registration/stereo_depth.h"
@@ -275,7 +276,8 @@ TEST(Kinect5Merge, TwoImportedSessionsMergeAsPoseTxtSaysAndAPathIsPlannedOnTheir
   ASSERT_TRUE(terrain.ok()) << terrain.status().ToString();
   const Eigen::Vector2d camera4 = merged.at(3).translation().head<2>();
   const Eigen::Vector3d ahead1 = merged.at(0) * Eigen::Vector3d(2, 0, 0);  // base x: forward
-  const auto goal = NearestFloorForTheBody(terrain->map, ahead1.head<2>(), 0.354);
+  const double body_radius = core::planning::PlannerOptions{}.CircumRadius();  // the server's
+  const auto goal = NearestFloorForTheBody(terrain->map, ahead1.head<2>(), body_radius);
   ASSERT_TRUE(goal) << "no observed floor in the merged terrain where the body fits";
   std::printf("kinect5 terrain: %d x %d cells; goal %.2f m from 2 m ahead of camera 1\n",
               terrain->map.grid.width, terrain->map.grid.height, (*goal - ahead1.head<2>()).norm());
