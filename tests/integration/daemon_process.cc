@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <fstream>
-#include <random>
 #include <sstream>
 
 namespace exomap::testing {
@@ -33,18 +32,6 @@ std::string ReadFile(const std::filesystem::path& path) {
 
 std::filesystem::path BinaryPath(const std::string& name) {
   return std::filesystem::path(EXOMAP_BINARY_DIR) / "bin" / name;
-}
-
-TempDir::TempDir() {
-  std::random_device rd;
-  path_ = std::filesystem::temp_directory_path() / ("exomap-test-" + std::to_string(getpid()) +
-                                                    "-" + std::to_string(rd()));
-  std::filesystem::create_directories(path_);
-}
-
-TempDir::~TempDir() {
-  std::error_code ec;
-  std::filesystem::remove_all(path_, ec);
 }
 
 DaemonProcess::~DaemonProcess() {

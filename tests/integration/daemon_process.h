@@ -8,21 +8,12 @@
 #include <string>
 #include <vector>
 
+#include "tests/temp_dir.h"  // TempDir, the scratch folder
+
 namespace exomap::testing {
 
 // build/bin/<name>, from the EXOMAP_BINARY_DIR the test was built with.
 std::filesystem::path BinaryPath(const std::string& name);
-
-// A fresh empty directory under the system temp dir, removed by the destructor.
-class TempDir {
- public:
-  TempDir();
-  ~TempDir();
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 // One exomapd process. The destructor kills it if it is still running.
 class DaemonProcess {

@@ -13,6 +13,7 @@
 #include "tests/missing_data.h"
 #include "tests/sim/changes.h"
 #include "tests/sim/world.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
@@ -20,13 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 const fs::path kData = exomap::testing::RealData();
 const fs::path kScenario = fs::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/euroc";
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("exomap_euroc_test_" + name + "_" +
-                                                  std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+using exomap::testing::ScratchDir;  // tests/temp_dir.h: removed when the test exits
 
 // Skips the calling test, saying why, when the real-data folder (EXOMAP_DATA_DIR, see
 // docs/benchmarks.md) lacks the EuRoC files.
@@ -71,7 +66,7 @@ TEST(EurocScenarioTest, MissingDataIsSaidPlainly) {
   EurocRunOptions o;
   o.scenario_dir = kScenario;
   o.data_dir = "/nonexistent/data";
-  EXPECT_EQ(RunEurocScenario(o, TempDir("nodata")).status().code(), core::StatusCode::kNotFound);
+  EXPECT_EQ(RunEurocScenario(o, ScratchDir("nodata")).status().code(), core::StatusCode::kNotFound);
 }
 
 TEST(EurocScenarioTest, KeyframeFittingKeepsTheCapWithoutTruncatingTheFlight) {
@@ -102,7 +97,7 @@ TEST(EurocScenarioTest, OneFlightUsesRealGroundTruthAndRealOdometry) {
   o.max_keyframes = 25;
   o.only = {"V1_01"};
   o.ground_truth.spacing = 0.05;
-  const fs::path out = TempDir("one");
+  const fs::path out = ScratchDir("one");
   auto run = RunEurocScenario(o, out);
   ASSERT_TRUE(run.ok()) << run.status().ToString();
   ASSERT_EQ(run->sessions.size(), 1u);
@@ -152,7 +147,7 @@ TEST(EurocScenarioTest, SixSessionsTwoDaysAndDayTwoChanges) {
   o.height = 60;
   o.max_keyframes = 6;
   o.ground_truth.spacing = 0.05;
-  const fs::path out = TempDir("six");
+  const fs::path out = ScratchDir("six");
   auto run = RunEurocScenario(o, out);
   ASSERT_TRUE(run.ok()) << run.status().ToString();
   std::ifstream f(out / "scenario.json");
@@ -196,7 +191,7 @@ TEST(EurocScenarioTest, SameSeedGivesByteIdenticalBundles) {
   o.max_keyframes = 8;
   o.only = {"V2_01"};  // after the day-2 changes
   o.ground_truth.spacing = 0.1;
-  const fs::path a = TempDir("det_a"), b = TempDir("det_b");
+  const fs::path a = ScratchDir("det_a"), b = ScratchDir("det_b");
   ASSERT_TRUE(RunEurocScenario(o, a).ok());
   ASSERT_TRUE(RunEurocScenario(o, b).ok());
   const auto ta = ReadTree(a), tb = ReadTree(b);

@@ -10,6 +10,7 @@
 #include "core/io/ply.h"
 #include "tests/sim/changes.h"
 #include "tests/sim/sim_test_world.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
@@ -22,8 +23,7 @@ void Write(const fs::path& p, const std::string& text) {
 
 // A two-session scenario in the test world; the crate moves between the sessions.
 fs::path MakeScenario() {
-  const fs::path d = fs::temp_directory_path() / "exomap_simtest_scenario" / "tiny";
-  fs::remove_all(d.parent_path());
+  const fs::path d = exomap::testing::ScratchDir("scenario") / "tiny";
   fs::create_directories(d);
   Write(d / "world.yaml", testing::TestWorldYaml());
   Write(d / "walk1.yaml", "start_time: 10\nwaypoints: [[1.0, 1.0], [3.5, 1.9], [5.2, 2.0]]\n");
@@ -94,9 +94,7 @@ TEST(Scenario, WritesBundlesScenarioJsonAndChanges) {
 }
 
 TEST(Scenario, GivenTrajectoryIsFollowedAsGivenWithItsEstimateAsOdometry) {
-  const fs::path d = fs::temp_directory_path() / "exomap_simtest_tum";
-  fs::remove_all(d);
-  fs::create_directories(d);
+  const fs::path d = exomap::testing::ScratchDir("tum");
   // A straight 3 m line at 1.2 m height, and a "drifting estimate" 10 % too long.
   Trajectory truth, est;
   for (int i = 0; i <= 30; ++i) {

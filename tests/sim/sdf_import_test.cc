@@ -9,21 +9,14 @@
 #include "tests/missing_data.h"
 #include "tests/sim/import/mini_xml.h"
 #include "tests/sim/world.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
 
 namespace fs = std::filesystem;
 const fs::path kData = exomap::testing::RealData();
-
-// A fresh temporary folder per test.
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("exomap_sdf_test_" + name + "_" +
-                                                  std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using exomap::testing::ScratchDir;  // tests/temp_dir.h: removed when the test exits
 
 void Write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
@@ -53,7 +46,7 @@ TEST(MiniXmlTest, ParsesAttributesTextCommentsAndReportsMismatchedTags) {
 }
 
 TEST(SdfImportTest, NestedModelIncludeLinkAndCollisionPosesCompose) {
-  const fs::path dir = TempDir("nested");
+  const fs::path dir = ScratchDir("nested");
   // A chair model: one box collision offset inside a rotated link.
   Write(dir / "models" / "chair" / "model.sdf", R"(<?xml version="1.0"?>
 <sdf version="1.6"><model name="chair">
@@ -114,7 +107,7 @@ TEST(SdfImportTest, NestedModelIncludeLinkAndCollisionPosesCompose) {
 }
 
 TEST(SdfImportTest, TiltedBoxBecomesItsBoundingBox) {
-  const fs::path dir = TempDir("tilt");
+  const fs::path dir = ScratchDir("tilt");
   Write(dir / "m.sdf", R"(<sdf version="1.6"><model name="m"><link name="l">
     <pose>0 0 1 0.7853981633974483 0 0</pose>
     <collision name="c"><geometry><box><size>1 1 1</size></box></geometry></collision>
@@ -128,7 +121,7 @@ TEST(SdfImportTest, TiltedBoxBecomesItsBoundingBox) {
 }
 
 TEST(SdfImportTest, MalformedInputNamesFileAndLine) {
-  const fs::path dir = TempDir("bad");
+  const fs::path dir = ScratchDir("bad");
   Write(dir / "a.sdf", "<sdf><model name='m'><link name='l'>\n<pose>1 2 3</pose></link></model></sdf>");
   auto a = ImportSdfWorld(dir / "a.sdf", {});
   ASSERT_FALSE(a.ok());

@@ -16,6 +16,7 @@
 #include "tests/sim/mesh.h"
 #include "tests/sim/scenario.h"
 #include "tests/sim/sim_test_world.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
@@ -30,11 +31,7 @@ WalkSpec LoopWalk() {
   return w;
 }
 
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("exomap_simtest_" + name);
-  fs::remove_all(d);
-  return d;
-}
+using exomap::testing::ScratchDir;  // tests/temp_dir.h: removed when the test exits
 
 // FNV-1a over every file's relative path and bytes, in sorted path order.
 uint64_t HashTree(const fs::path& root) {
@@ -69,7 +66,7 @@ TEST(SessionSim, SameSeedGivesByteIdenticalBundles) {
   const World w = testing::TestWorld();
   WalkSpec walk;
   walk.waypoints = {{1.0, 1.0}, {3.5, 1.8}, {5.2, 2.0}};
-  const fs::path a = TempDir("det_a"), b = TempDir("det_b"), c = TempDir("det_c");
+  const fs::path a = ScratchDir("det_a"), b = ScratchDir("det_b"), c = ScratchDir("det_c");
   ASSERT_TRUE(RunWalk(w, w, walk, SmallRun(42), a).ok());
   ASSERT_TRUE(RunWalk(w, w, walk, SmallRun(42), b).ok());
   ASSERT_TRUE(RunWalk(w, w, walk, SmallRun(43), c).ok());
@@ -113,7 +110,7 @@ class PointIndex {
 
 TEST(SessionSim, SubmapsLandOnTheWorldWithinTheNoiseModel) {
   const World w = testing::TestWorld();
-  const fs::path dir = TempDir("submaps");
+  const fs::path dir = ScratchDir("submaps");
   WalkRunOptions o = SmallRun(3, 320, 240);
   o.ground_truth.spacing = 0.01;
   o.session.max_keyframes = 8;
@@ -267,7 +264,7 @@ TEST(SessionSim, GroundTruthPosesLineUpWithTheVertices) {
   const World w = testing::TestWorld();
   WalkSpec walk;
   walk.waypoints = {{1.0, 1.0}, {3.5, 1.8}};
-  const fs::path dir = TempDir("gt");
+  const fs::path dir = ScratchDir("gt");
   auto r = RunWalk(w, w, walk, SmallRun(5), dir);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   auto gt = ReadTum(dir / "ground_truth" / "poses.txt");

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tests/sim/mesh.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
@@ -150,8 +151,8 @@ TEST(TextureTest, BlocksPerTileMustBeAPowerOfTwo) {
 }
 
 TEST(TextureTest, PhotoTilesAreMirroredAndShifted) {
-  const auto dir = std::filesystem::temp_directory_path() / "exomap_texture_test";
-  std::filesystem::create_directories(dir);
+  const exomap::testing::TempDir tmp;
+  const std::filesystem::path& dir = tmp.path();
   cv::Mat photo(200, 300, CV_8UC3);
   for (int y = 0; y < photo.rows; ++y) {
     for (int x = 0; x < photo.cols; ++x) photo.at<cv::Vec3b>(y, x) = cv::Vec3b(x % 256, y, 90);
@@ -168,7 +169,6 @@ TEST(TextureTest, PhotoTilesAreMirroredAndShifted) {
   ASSERT_EQ(tex.variants.size(), 1u);
   EXPECT_GT(PatchDifference(tex, 0, 0, 5, 2.0, 0, 5, 2.0), 10);
   EXPECT_GT(PatchDifference(tex, 0, 0, 5, 0, 0, 6, 2.0), 10);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(TextureTest, VariantsFitInTheMemoryOfTheOldFloatPyramid) {

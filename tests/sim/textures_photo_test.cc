@@ -12,20 +12,14 @@
 #include "tests/sim/renderer.h"
 #include "tests/sim/texture.h"
 #include "tests/sim/world.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
 
 namespace fs = std::filesystem;
 const fs::path kData = exomap::testing::RealData();
-
-fs::path TempDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("exomap_photo_test_" + name + "_" +
-                                                  std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using exomap::testing::ScratchDir;  // tests/temp_dir.h: removed when the test exits
 
 // A 4 x 4 m room whose four walls all carry `texture`.
 World BoxRoom(const std::string& texture) {
@@ -52,7 +46,7 @@ World BoxRoom(const std::string& texture) {
 }
 
 TEST(PhotoTexturesTest, AddsSortedValidTexturesThatSampleLikeTheImage) {
-  const fs::path dir = TempDir("synthetic");
+  const fs::path dir = ScratchDir("synthetic");
   cv::Mat red(100, 100, CV_8UC3, cv::Scalar(0, 0, 255)), blue(80, 120, CV_8UC3, cv::Scalar(255, 0, 0));
   cv::imwrite((dir / "b_red.png").string(), red);
   cv::imwrite((dir / "a_blue.jpg").string(), blue);
@@ -81,9 +75,9 @@ TEST(PhotoTexturesTest, ClearErrorsForMissingEmptyOrBrokenFolders) {
   World w;
   EXPECT_EQ(AddPhotoTextures("/nonexistent/photos", {}, &w).status().code(),
             core::StatusCode::kNotFound);
-  const fs::path empty = TempDir("empty");
+  const fs::path empty = ScratchDir("empty");
   EXPECT_EQ(AddPhotoTextures(empty, {}, &w).status().code(), core::StatusCode::kNotFound);
-  const fs::path broken = TempDir("broken");
+  const fs::path broken = ScratchDir("broken");
   std::ofstream(broken / "x.png") << "garbage";
   auto r = AddPhotoTextures(broken, {}, &w);
   ASSERT_FALSE(r.ok());

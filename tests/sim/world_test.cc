@@ -6,6 +6,7 @@
 
 #include "tests/sim/changes.h"
 #include "tests/sim/sim_test_world.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
@@ -24,13 +25,13 @@ TEST(WorldYaml, RoundTripKeepsEveryField) {
 }
 
 TEST(WorldYaml, WriteThenLoadFromFile) {
-  const auto path = std::filesystem::temp_directory_path() / "exomap_world_test.yaml";
+  const exomap::testing::TempDir tmp;
+  const auto path = tmp.path() / "world.yaml";
   ASSERT_TRUE(WriteWorldYaml(testing::TestWorld(), path).ok());
   auto w = LoadWorldYaml(path);
   ASSERT_TRUE(w.ok()) << w.status().ToString();
   EXPECT_EQ(w->name, "test");
   EXPECT_EQ(w->base_dir, path.parent_path());
-  std::filesystem::remove(path);
 }
 
 TEST(WorldYaml, ErrorsNameTheProblem) {
