@@ -22,6 +22,7 @@ add_library(exomap_server STATIC
   place_labels.cc
   handlers/session_handlers.cc
   handlers/upload_session_handler.cc
+  upload_spool.cc
   handlers/version_handlers.cc
   handlers/map_export_handlers.cc
   client_text.cc

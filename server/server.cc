@@ -202,6 +202,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->store_ = std::move(store).value();
   server->ctx_.store = server->store_.get();
   server->ctx_.maps = server->store_.get();
+  server->ctx_.sqlite = server->store_.get();
   spdlog::info("store {} (schema version {})", store_path, server->store_->schema_version());
   server->map_view_ = std::make_unique<MapView>();
   server->ctx_.map_view = server->map_view_.get();

@@ -7,6 +7,10 @@
 #include "core/store/session_store.h"
 #include "server/config.h"
 
+namespace exomap::storage {
+class SqliteStore;
+}  // namespace exomap::storage
+
 namespace exomap::server {
 
 class CallSlots;
@@ -23,6 +27,7 @@ class AuditLog;
 struct ServiceContext {
   core::SessionStore* store = nullptr;  // not owned; outlives the server
   core::MapStore* maps = nullptr;       // not owned; the same SQLite store
+  storage::SqliteStore* sqlite = nullptr;  // not owned; the same store, uploads are put through
   MergeQueue* merges = nullptr;         // not owned; merges run here, never on RPC threads
   MapView* map_view = nullptr;          // not owned; the snapshot queries are answered from
   MergeJob* merge_job = nullptr;        // not owned; touch only inside merges->RunExclusive

@@ -104,10 +104,25 @@ void HashKeyframe(const core::Keyframe& k, Hasher* out) {
 
 }  // namespace
 
-std::string SessionDigest(const core::Session& session) {
+class SessionDigester::Impl {
+ public:
   Hasher hasher;
-  hasher.Str("exomap-session-digest-v1");
-  HashHeader(session.header, &hasher);
+};
+
+SessionDigester::SessionDigester(const core::SessionHeader& header, uint64_t keyframe_count)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->hasher.Str("exomap-session-digest-v1");
+  HashHeader(header, &impl_->hasher);
+  impl_->hasher.U64(keyframe_count);
+}
+
+SessionDigester::~SessionDigester() = default;
+
+void SessionDigester::Add(const core::Keyframe& keyframe) { HashKeyframe(keyframe, &impl_->hasher); }
+
+std::string SessionDigester::Finish() { return impl_->hasher.HexDigest(); }
+
+std::string SessionDigest(const core::Session& session) {
   std::vector<const core::Keyframe*> sorted;
   sorted.reserve(session.keyframes.size());
   for (const core::Keyframe& k : session.keyframes) sorted.push_back(&k);
@@ -115,9 +130,9 @@ std::string SessionDigest(const core::Session& session) {
   // for a given order.
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const auto* a, const auto* b) { return a->vertex_id < b->vertex_id; });
-  hasher.U64(sorted.size());
-  for (const core::Keyframe* k : sorted) HashKeyframe(*k, &hasher);
-  return hasher.HexDigest();
+  SessionDigester digester(session.header, sorted.size());
+  for (const core::Keyframe* k : sorted) digester.Add(*k);
+  return digester.Finish();
 }
 
 }  // namespace exomap::storage

@@ -47,8 +47,9 @@ StatusOr<int64_t> NextUploadSeq(Db* db) {
   return seq;
 }
 
-Status InsertSessionRow(Db* db, const core::Session& session, const std::string& digest,
-                        int64_t seq, int64_t uploaded_at_ms, int64_t blob_bytes) {
+Status InsertSessionRow(Db* db, const core::SessionHeader& h, int64_t keyframe_count,
+                        const std::string& digest, int64_t seq, int64_t uploaded_at_ms,
+                        int64_t blob_bytes) {
   StatusOr<Stmt> stmt = db->Prepare(
       "INSERT INTO sessions (id, upload_seq, name, device, started_at_ms, uploaded_at_ms, "
       "state, reason, cam_width, cam_height, cam_fx, cam_fy, cam_cx, cam_cy, cam_depth_scale, "
@@ -57,7 +58,6 @@ Status InsertSessionRow(Db* db, const core::Session& session, const std::string&
       "(?, ?, ?, ?, ?, ?, 'received', '', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
       "?, ?, ?)");
   if (!stmt.ok()) return stmt.status();
-  const core::SessionHeader& h = session.header;
   const core::CameraCalibration& c = h.camera;
   stmt->Bind(1, h.id).Bind(2, seq).Bind(3, h.name).Bind(4, h.device);
   stmt->Bind(5, h.started_at_ms).Bind(6, uploaded_at_ms);
@@ -67,7 +67,7 @@ Status InsertSessionRow(Db* db, const core::Session& session, const std::string&
   stmt->Bind(21, c.stereo_baseline);
   stmt->Bind(22, static_cast<int64_t>(h.vertices.size()));
   stmt->Bind(23, static_cast<int64_t>(h.edges.size()));
-  stmt->Bind(24, static_cast<int64_t>(session.keyframes.size()));
+  stmt->Bind(24, keyframe_count);
   stmt->Bind(25, blob_bytes).Bind(26, digest);
   return stmt->Run();
 }
@@ -167,16 +167,16 @@ Status ReadEdges(Db* db, core::SessionHeader* h) {
 
 }  // namespace
 
-Status InsertSessionRows(Db* db, const core::Session& session, const std::string& content_digest,
-                         int64_t uploaded_at_ms, int64_t blob_bytes,
-                         core::SessionSummary* summary) {
+Status InsertSessionRows(Db* db, const core::SessionHeader& header, int64_t keyframe_count,
+                         const std::string& content_digest, int64_t uploaded_at_ms,
+                         int64_t blob_bytes, core::SessionSummary* summary) {
   StatusOr<int64_t> seq = NextUploadSeq(db);
   if (!seq.ok()) return seq.status();
-  EXOMAP_RETURN_IF_ERROR(
-      InsertSessionRow(db, session, content_digest, *seq, uploaded_at_ms, blob_bytes));
-  EXOMAP_RETURN_IF_ERROR(InsertVertices(db, session.header));
-  EXOMAP_RETURN_IF_ERROR(InsertEdges(db, session.header));
-  StatusOr<core::SessionSummary> stored = ReadSummary(db, session.header.id);
+  EXOMAP_RETURN_IF_ERROR(InsertSessionRow(db, header, keyframe_count, content_digest, *seq,
+                                          uploaded_at_ms, blob_bytes));
+  EXOMAP_RETURN_IF_ERROR(InsertVertices(db, header));
+  EXOMAP_RETURN_IF_ERROR(InsertEdges(db, header));
+  StatusOr<core::SessionSummary> stored = ReadSummary(db, header.id);
   if (!stored.ok()) return stored.status();
   *summary = std::move(stored).value();
   return Status::Ok();

@@ -13,9 +13,10 @@ namespace exomap::storage {
 
 // Inserts the session row (with the next upload_seq), its vertices and edges, and fills
 // `summary` with what was stored; blob_bytes starts at `blob_bytes`.
-core::Status InsertSessionRows(Db* db, const core::Session& session,
-                               const std::string& content_digest, int64_t uploaded_at_ms,
-                               int64_t blob_bytes, core::SessionSummary* summary);
+core::Status InsertSessionRows(Db* db, const core::SessionHeader& header,
+                               int64_t keyframe_count, const std::string& content_digest,
+                               int64_t uploaded_at_ms, int64_t blob_bytes,
+                               core::SessionSummary* summary);
 
 // Adds `delta` to a session's blob_bytes.
 core::Status AddBlobBytes(Db* db, const std::string& session_id, int64_t delta);

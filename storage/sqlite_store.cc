@@ -105,6 +105,26 @@ Status Configure(Db* db, bool writer, bool in_memory) {
   return db->Exec("PRAGMA synchronous = FULL");
 }
 
+// Appends the blobs of keyframe `k` (colour, depth, right, cloud; absent parts store none)
+// to `blobs` and their stored size to `blob_bytes`. The image blobs point into `k`, which
+// must outlive them; the cloud's is compressed and owned.
+Status EncodeKeyframe(const core::Keyframe& k, std::vector<EncodedBlob>* blobs,
+                      int64_t* blob_bytes) {
+  const std::string cloud = core::EncodeCloudBlob(k.cloud);  // compressed copy kept, not this
+  const std::pair<BlobKind, std::string_view> parts[] = {{BlobKind::kColor, k.color_png},
+                                                         {BlobKind::kDepth, k.depth_png},
+                                                         {BlobKind::kRight, k.right_png},
+                                                         {BlobKind::kCloud, cloud}};
+  for (const auto& [kind, bytes] : parts) {
+    if (bytes.empty()) continue;
+    StatusOr<EncodedBlob> blob = EncodeBlob(k.vertex_id, kind, bytes);
+    if (!blob.ok()) return blob.status();
+    *blob_bytes += static_cast<int64_t>(blob->stored().size());
+    blobs->push_back(std::move(blob).value());
+  }
+  return Status::Ok();
+}
+
 class SqliteStoreImpl : public SqliteStore {
  public:
   SqliteStoreImpl(Db writer, int schema_version, const StoreOptions& options)
@@ -114,8 +134,30 @@ class SqliteStoreImpl : public SqliteStore {
 
   ReadPool* pool() { return &pool_; }
 
+  // In a write transaction: the stored result when session `id` is stored with
+  // `content_digest` already, none when it is not stored, kAlreadyExists for other content.
+  StatusOr<std::optional<core::PutSessionResult>> StoredAlready(const std::string& id,
+                                                                 const std::string& content_digest) {
+    StatusOr<core::SessionSummary> existing = ReadSummary(&writer_, id);
+    if (existing.ok()) {
+      if (existing->content_digest != content_digest) {
+        return core::AlreadyExists("session " + id +
+                                   " is already stored with different content (digest " +
+                                   existing->content_digest + "); upload it under a new id");
+      }
+      return std::optional<core::PutSessionResult>(
+          core::PutSessionResult{std::move(existing).value(), true});
+    }
+    if (existing.status().code() != core::StatusCode::kNotFound) return existing.status();
+    return std::optional<core::PutSessionResult>();
+  }
+
   StatusOr<core::PutSessionResult> PutSession(const core::Session& session,
                                               const std::string& content_digest) override;
+  StatusOr<core::PutSessionResult> PutSessionFrom(const core::SessionHeader& header,
+                                                  int64_t keyframe_count,
+                                                  const std::string& content_digest,
+                                                  const KeyframeSource& next) override;
   StatusOr<core::SessionSummary> GetSessionSummary(const std::string& id) override {
     return WithReader([&](Db* db) { return ReadSummary(db, id); });
   }
@@ -216,38 +258,56 @@ StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSession(const core::Session
   std::vector<EncodedBlob> blobs;
   int64_t blob_bytes = 0;
   for (const core::Keyframe& k : session.keyframes) {
-    const std::string cloud = core::EncodeCloudBlob(k.cloud);  // compressed copy kept, not this
-    const std::pair<BlobKind, std::string_view> parts[] = {{BlobKind::kColor, k.color_png},
-                                                           {BlobKind::kDepth, k.depth_png},
-                                                           {BlobKind::kRight, k.right_png},
-                                                           {BlobKind::kCloud, cloud}};
-    for (const auto& [kind, bytes] : parts) {
-      if (bytes.empty()) continue;  // absent parts (e.g. no right image) store no blob
-      StatusOr<EncodedBlob> blob = EncodeBlob(k.vertex_id, kind, bytes);
-      if (!blob.ok()) return blob.status();
-      blob_bytes += static_cast<int64_t>(blob->stored().size());
-      blobs.push_back(std::move(blob).value());
-    }
+    EXOMAP_RETURN_IF_ERROR(EncodeKeyframe(k, &blobs, &blob_bytes));
   }
 
   std::lock_guard<std::mutex> lock(write_mutex_);
   Transaction txn(&writer_);
   EXOMAP_RETURN_IF_ERROR(txn.status());
-  StatusOr<core::SessionSummary> existing = ReadSummary(&writer_, id);
-  if (existing.ok()) {
-    if (existing->content_digest != content_digest) {
-      return core::AlreadyExists("session " + id +
-                                 " is already stored with different content (digest " +
-                                 existing->content_digest + "); upload it under a new id");
-    }
-    return core::PutSessionResult{std::move(existing).value(), true};
-  }
-  if (existing.status().code() != core::StatusCode::kNotFound) return existing.status();
+  StatusOr<std::optional<core::PutSessionResult>> existing = StoredAlready(id, content_digest);
+  if (!existing.ok()) return existing.status();
+  if (*existing) return std::move(**existing);
 
   core::PutSessionResult result;
   EXOMAP_RETURN_IF_ERROR(
-      InsertSessionRows(&writer_, session, content_digest, NowMs(), blob_bytes, &result.summary));
+      InsertSessionRows(&writer_, session.header, static_cast<int64_t>(session.keyframes.size()),
+                        content_digest, NowMs(), blob_bytes, &result.summary));
   for (const EncodedBlob& blob : blobs) EXOMAP_RETURN_IF_ERROR(InsertBlob(&writer_, id, blob));
+  EXOMAP_RETURN_IF_ERROR(txn.Commit());
+  return result;
+}
+
+StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionFrom(
+    const core::SessionHeader& header, int64_t keyframe_count, const std::string& content_digest,
+    const KeyframeSource& next) {
+  const std::string& id = header.id;
+  if (id.empty()) return core::InvalidArgument("the session has no id");
+  if (content_digest.empty()) return core::InvalidArgument("the content digest is empty");
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  Transaction txn(&writer_);
+  EXOMAP_RETURN_IF_ERROR(txn.status());
+  StatusOr<std::optional<core::PutSessionResult>> existing = StoredAlready(id, content_digest);
+  if (!existing.ok()) return existing.status();
+  if (*existing) return std::move(**existing);
+
+  core::PutSessionResult result;
+  EXOMAP_RETURN_IF_ERROR(
+      InsertSessionRows(&writer_, header, keyframe_count, content_digest, NowMs(), 0,
+                        &result.summary));
+  int64_t blob_bytes = 0;
+  for (int64_t i = 0; i < keyframe_count; ++i) {
+    StatusOr<std::optional<core::Keyframe>> keyframe = next();
+    if (!keyframe.ok()) return keyframe.status();
+    if (!*keyframe) return core::Internal("the upload yielded fewer keyframes than it counted");
+    std::vector<EncodedBlob> blobs;
+    EXOMAP_RETURN_IF_ERROR(EncodeKeyframe(**keyframe, &blobs, &blob_bytes));
+    for (const EncodedBlob& blob : blobs) EXOMAP_RETURN_IF_ERROR(InsertBlob(&writer_, id, blob));
+  }
+  StatusOr<std::optional<core::Keyframe>> extra = next();
+  if (!extra.ok()) return extra.status();
+  if (*extra) return core::Internal("the upload yielded more keyframes than it counted");
+  EXOMAP_RETURN_IF_ERROR(AddBlobBytes(&writer_, id, blob_bytes));
+  result.summary.blob_bytes = blob_bytes;
   EXOMAP_RETURN_IF_ERROR(txn.Commit());
   return result;
 }

@@ -10,9 +10,11 @@
 #include "server/feature_pool.h"
 #include "server/grpc_status.h"
 #include "server/idle_watchdog.h"
+#include "server/upload_spool.h"
 #include "server/merge_queue.h"
 #include "server/session_id.h"
 #include "storage/session_digest.h"
+#include "storage/sqlite_store.h"
 
 namespace exomap::server {
 namespace {
@@ -60,7 +62,8 @@ class UploadStream {
 };
 
 // Reads the stream's first message, which must be a valid header.
-grpc::Status ReadHeader(const ServiceContext& ctx, UploadStream* stream, core::Session* session) {
+grpc::Status ReadHeader(const ServiceContext& ctx, UploadStream* stream,
+                        core::SessionHeader* out) {
   v1::UploadSessionRequest request;
   bool ended = false;
   if (grpc::Status s = stream->Read(&request, &ended); !s.ok()) return s;
@@ -71,21 +74,21 @@ grpc::Status ReadHeader(const ServiceContext& ctx, UploadStream* stream, core::S
   core::StatusOr<core::SessionHeader> header = convert::FromProto(request.header());
   if (!header.ok()) return ToGrpcStatus(header.status());
   header->id = NormalizedSessionId(header->id);
-  session->header.id = header->id;  // names the upload in the log should the header be refused
+  out->id = header->id;  // names the upload in the log should the header be refused
   core::Status valid = core::ValidateSessionHeader(*header, ctx.config.upload_limits);
   if (!valid.ok()) return ToGrpcStatus(valid);
-  session->header = std::move(header).value();
+  *out = std::move(header).value();
   return grpc::Status::OK;
 }
 
-// Reads keyframes until the client closes the stream, validating each and handing its
-// colour image to the feature pool (when there is one).
+// Reads keyframes until the client closes the stream, validating each, handing its colour
+// image to the feature pool (when there is one) and writing it to `spool`; only the
+// keyframe being read is held in memory.
 grpc::Status ReadKeyframes(const ServiceContext& ctx, grpc::ServerContext* rpc,
-                           UploadStream* stream, core::Session* session,
-                           PendingFeatures* features) {
+                           UploadStream* stream, const core::SessionHeader& header,
+                           UploadSpool* spool, PendingFeatures* features) {
   std::unordered_set<int64_t> vertex_ids;
-  for (const core::Vertex& v : session->header.vertices) vertex_ids.insert(v.id);
-  std::unordered_set<int64_t> received;
+  for (const core::Vertex& v : header.vertices) vertex_ids.insert(v.id);
   int64_t upload_bytes = 0;
   v1::UploadSessionRequest request;
   while (true) {
@@ -107,20 +110,74 @@ grpc::Status ReadKeyframes(const ServiceContext& ctx, grpc::ServerContext* rpc,
     if (!vertex_ids.count(id)) {
       return Invalid("keyframe for unknown vertex " + std::to_string(id));
     }
-    if (!received.insert(id).second) {
+    if (spool->keyframes().count(id)) {
       return Invalid("keyframe for vertex " + std::to_string(id) + " sent twice");
     }
-    core::Status valid =
-        core::ValidateKeyframe(*keyframe, session->header.camera, ctx.config.upload_limits);
+    core::Status valid = core::ValidateKeyframe(*keyframe, header.camera, ctx.config.upload_limits);
     if (!valid.ok()) return ToGrpcStatus(valid);
     if (ctx.features != nullptr && !keyframe->color_png.empty()) {
       features->emplace_back(id, ctx.features->Extract("vertex " + std::to_string(id),
                                                        std::make_shared<const std::string>(
-                                                           keyframe->color_png)));
+                                                           std::move(keyframe->color_png))));
     }
-    session->keyframes.push_back(std::move(keyframe).value());
+    core::Status spooled = spool->Append(id, request.keyframe().SerializeAsString());
+    if (!spooled.ok()) return ToGrpcStatus(spooled);
   }
   return grpc::Status::OK;
+}
+
+// INVALID_ARGUMENT naming the first vertex (in the header's order) without a keyframe.
+grpc::Status CheckEveryVertexHasAKeyframe(const core::SessionHeader& header,
+                                          const UploadSpool& spool) {
+  for (const core::Vertex& v : header.vertices) {
+    if (!spool.keyframes().count(v.id)) {
+      return Invalid("vertex " + std::to_string(v.id) + ": no keyframe");
+    }
+  }
+  return grpc::Status::OK;
+}
+
+// The keyframe of `vertex_id` as the client sent it, read back from the spool.
+core::StatusOr<core::Keyframe> SpooledKeyframe(const UploadSpool& spool, int64_t vertex_id) {
+  core::StatusOr<std::string> bytes = spool.Read(vertex_id);
+  if (!bytes.ok()) return bytes.status();
+  v1::Keyframe message;
+  if (!message.ParseFromString(*bytes)) {
+    return core::Internal("the upload's temporary file holds a damaged keyframe of vertex " +
+                          std::to_string(vertex_id));
+  }
+  return convert::FromProto(message);
+}
+
+// The session's content digest (storage::SessionDigest), a spooled keyframe at a time.
+core::StatusOr<std::string> DigestOf(const core::SessionHeader& header, const UploadSpool& spool) {
+  storage::SessionDigester digester(header, spool.keyframes().size());
+  for (const auto& [vertex_id, extent] : spool.keyframes()) {
+    core::StatusOr<core::Keyframe> keyframe = SpooledKeyframe(spool, vertex_id);
+    if (!keyframe.ok()) return keyframe.status();
+    digester.Add(*keyframe);
+  }
+  std::string digest = digester.Finish();
+  if (digest.empty()) return core::ResourceExhausted("SHA-256 failed (out of memory?)");
+  return digest;
+}
+
+// Stores the header and the spooled keyframes in one transaction, a keyframe at a time.
+core::StatusOr<core::PutSessionResult> StoreSpooled(ServiceContext& ctx,
+                                                    const core::SessionHeader& header,
+                                                    const UploadSpool& spool) {
+  if (ctx.sqlite == nullptr) return core::Internal("exomapd has no store to upload into");
+  core::StatusOr<std::string> digest = DigestOf(header, spool);
+  if (!digest.ok()) return digest.status();
+  auto next = spool.keyframes().begin();
+  return ctx.sqlite->PutSessionFrom(
+      header, static_cast<int64_t>(spool.keyframes().size()), *digest,
+      [&]() -> core::StatusOr<std::optional<core::Keyframe>> {
+        if (next == spool.keyframes().end()) return std::optional<core::Keyframe>();
+        core::StatusOr<core::Keyframe> keyframe = SpooledKeyframe(spool, (next++)->first);
+        if (!keyframe.ok()) return keyframe.status();
+        return std::optional<core::Keyframe>(std::move(keyframe).value());
+      });
 }
 
 // Stores the features extracted during the upload. Nothing here refuses the upload: a
@@ -154,24 +211,30 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
   if (ctx.shutting_down) {
     return grpc::Status(grpc::StatusCode::UNAVAILABLE, "exomapd is shutting down; retry later");
   }
-  core::Session session;
+  core::SessionHeader header;
   PendingFeatures features;
+  std::unique_ptr<UploadSpool> spool;
   UploadStream stream(reader, ctx.upload_watchdog, rpc);
-  grpc::Status status = ReadHeader(ctx, &stream, &session);
-  if (status.ok()) status = ReadKeyframes(ctx, rpc, &stream, &session, &features);
-  if (status.ok()) status = ToGrpcStatus(core::ValidateSession(session, ctx.config.upload_limits));
+  grpc::Status status = ReadHeader(ctx, &stream, &header);
+  if (status.ok()) {
+    core::StatusOr<std::unique_ptr<UploadSpool>> made =
+        UploadSpool::Create(SpoolDirectoryOf(ctx.config.store_path));
+    status = made.ok() ? grpc::Status::OK : ToGrpcStatus(made.status());
+    if (made.ok()) spool = std::move(made).value();
+  }
+  if (status.ok()) status = ReadKeyframes(ctx, rpc, &stream, header, spool.get(), &features);
+  if (status.ok()) status = CheckEveryVertexHasAKeyframe(header, *spool);
   if (status.ok() && rpc->IsCancelled()) {
     status = grpc::Status(grpc::StatusCode::CANCELLED, "upload cancelled");
   }
   if (!status.ok()) {
-    spdlog::warn("upload of session '{}' refused: {}", ClientText(session.header.id),
+    spdlog::warn("upload of session '{}' refused: {}", ClientText(header.id),
                  BoundedMessage(status.error_message()));
     return status;
   }
-  core::StatusOr<core::PutSessionResult> put =
-      ctx.store->PutSession(session, storage::SessionDigest(session));
+  core::StatusOr<core::PutSessionResult> put = StoreSpooled(ctx, header, *spool);
   if (!put.ok()) {
-    spdlog::warn("upload of session {} not stored: {}", session.header.id,
+    spdlog::warn("upload of session {} not stored: {}", header.id,
                  BoundedMessage(put.status().ToString()));
     return ToGrpcStatus(put.status());
   }

@@ -267,6 +267,9 @@ class CallLimitsTest(unittest.TestCase):
             listed = self.stub(channel, LIST_SESSIONS)(self.request(LIST_SESSIONS), timeout=10)
             self.assertEqual([s.id for s in listed.sessions], [accepted])
         self.assertIn("upload cancelled: nothing received", daemon.stderr())
+        # The keyframe it sent was spooled to a temporary file that is gone with it.
+        left = set(os.listdir(daemon.directory)) - {"exomapd.yaml", "exomapd.log"}
+        self.assertEqual({f for f in left if not f.startswith("exomap.")}, set(), left)
 
     def get_session(self, channel, session_id):
         try:

@@ -23,6 +23,17 @@ TEST(SessionDigestTest, IsHexSha256AndIgnoresKeyframeOrder) {
   EXPECT_EQ(SessionDigest(shuffled), digest);
 }
 
+TEST(SessionDigestTest, FedAKeyframeAtATimeInVertexOrderItIsTheWholeSessionsDigest) {
+  core::Session s = testing::MakeSession(testing::SessionId(1), 5, 200, 20, 1);
+  std::reverse(s.keyframes.begin(), s.keyframes.end());
+  std::vector<core::Keyframe> sorted = s.keyframes;
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.vertex_id < b.vertex_id; });
+  SessionDigester digester(s.header, sorted.size());
+  for (const core::Keyframe& k : sorted) digester.Add(k);
+  EXPECT_EQ(digester.Finish(), SessionDigest(s));
+}
+
 TEST(SessionDigestTest, ChangesWithAnyContent) {
   const core::Session s = testing::MakeSession(testing::SessionId(1), 3, 200, 20, 1);
   const std::string digest = SessionDigest(s);

@@ -83,6 +83,63 @@ TEST(SqliteStoreTest, RoundTripKeepsHeaderAndEveryBlobByteForByte) {
   EXPECT_EQ(store->GetSessionHeader("no-such-id").status().code(), StatusCode::kNotFound);
 }
 
+// The keyframes of `s` one at a time, as PutSessionFrom reads them; `fail_at` >= 0 makes
+// that keyframe an error instead.
+SqliteStore::KeyframeSource KeyframesOf(const core::Session& s, size_t* next, int fail_at = -1) {
+  return [&s, next, fail_at]() -> core::StatusOr<std::optional<core::Keyframe>> {
+    if (static_cast<int>(*next) == fail_at) return core::Internal("the spool broke");
+    if (*next == s.keyframes.size()) return std::optional<core::Keyframe>();
+    return std::optional<core::Keyframe>(s.keyframes[(*next)++]);
+  };
+}
+
+TEST(SqliteStoreTest, ASessionPutAKeyframeAtATimeIsStoredAsAWholeOne) {
+  TempDir dir;
+  auto whole = OpenOrDie(dir.File("whole.db"));
+  auto streamed = OpenOrDie(dir.File("streamed.db"));
+  ASSERT_NE(whole, nullptr);
+  ASSERT_NE(streamed, nullptr);
+  const core::Session s = MakeSession(SessionId(1), 5, 3000, 400, 1);
+  const core::SessionSummary expected = PutOrDie(whole.get(), s);
+  size_t next = 0;
+  auto put = streamed->PutSessionFrom(s.header, 5, SessionDigest(s), KeyframesOf(s, &next));
+  ASSERT_TRUE(put.ok()) << put.status().ToString();
+  EXPECT_FALSE(put->already_stored);
+  EXPECT_EQ(put->summary.keyframe_count, 5);
+  EXPECT_EQ(put->summary.blob_bytes, expected.blob_bytes);
+  EXPECT_EQ(put->summary.content_digest, expected.content_digest);
+  EXPECT_EQ(streamed->GetSessionSummary(s.header.id)->blob_bytes, expected.blob_bytes);
+  for (const core::Keyframe& k : s.keyframes) {
+    for (BlobKind kind : {BlobKind::kColor, BlobKind::kDepth, BlobKind::kCloud}) {
+      EXPECT_EQ(BlobOrEmpty(streamed.get(), s.header.id, k.vertex_id, kind),
+                BlobOrEmpty(whole.get(), s.header.id, k.vertex_id, kind));
+    }
+  }
+  // Retried: the stored summary, the keyframes not read again.
+  size_t retried = 0;
+  auto again = streamed->PutSessionFrom(s.header, 5, SessionDigest(s), KeyframesOf(s, &retried));
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_TRUE(again->already_stored);
+  EXPECT_EQ(retried, 0u);
+}
+
+TEST(SqliteStoreTest, ASessionPutAKeyframeAtATimeStoresNothingWhenAKeyframeFails) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.File("store.db"));
+  ASSERT_NE(store, nullptr);
+  const core::Session s = MakeSession(SessionId(1), 4, 500, 20, 1);
+  size_t next = 0;
+  auto failed = store->PutSessionFrom(s.header, 4, SessionDigest(s), KeyframesOf(s, &next, 2));
+  EXPECT_EQ(failed.status().code(), StatusCode::kInternal);
+  EXPECT_EQ(store->GetSessionSummary(s.header.id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(RowsOf(dir.File("store.db"), "blobs", s.header.id), 0);
+  next = 0;
+  auto short_count = store->PutSessionFrom(s.header, 5, SessionDigest(s), KeyframesOf(s, &next));
+  EXPECT_FALSE(short_count.ok());
+  EXPECT_EQ(store->GetSessionSummary(s.header.id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(PutOrDie(store.get(), s).upload_seq, 1);
+}
+
 TEST(SqliteStoreTest, CloudsAreStoredCompressed) {
   TempDir dir;
   auto store = OpenOrDie(dir.File("store.db"));
