@@ -15,7 +15,8 @@ listen: 127.0.0.1:50051
 max_message_bytes: 67108864
 
 # Largest whole session upload, in bytes; larger uploads fail with RESOURCE_EXHAUSTED and
-# store nothing. The daemon holds one upload in memory until it is stored. Default 2 GiB.
+# store nothing. An upload's keyframes wait in a temporary file beside the store (the
+# daemon holds one keyframe of each upload in memory) until it is stored. Default 2 GiB.
 max_upload_bytes: 2147483648
 
 # Upper bound of the in-memory cache of blobs (images, clouds, features) read from the store.
