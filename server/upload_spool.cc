@@ -1,6 +1,7 @@
 #include "server/upload_spool.h"
 
 #include <fcntl.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -36,8 +37,11 @@ std::string SpoolDirectoryOf(const std::string& store_path) {
 core::StatusOr<std::unique_ptr<UploadSpool>> UploadSpool::Create(const std::string& directory) {
   const int fd = OpenAnonymous(directory);
   if (fd < 0) {
-    return core::FailedPrecondition("cannot make the upload's temporary file in " + directory +
-                                    ": " + Errno());
+    // The path is the operator's business: it goes to the log, not to the client.
+    spdlog::error("cannot make an upload's temporary file in {}: {}", directory, Errno());
+    return core::Status(core::StatusCode::kUnavailable,
+                        "exomapd cannot take uploads now: it cannot make the upload's temporary "
+                        "file (its log says why)");
   }
   return std::unique_ptr<UploadSpool>(new UploadSpool(fd, directory));
 }
@@ -56,8 +60,10 @@ core::Status UploadSpool::Append(int64_t vertex_id, const std::string& bytes) {
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       // Out of disk space is the likely cause; the upload fails and stores nothing.
-      return core::ResourceExhausted("cannot write the upload's temporary file in " +
-                                     directory_ + ": " + Errno());
+      spdlog::error("cannot write an upload's temporary file in {}: {}", directory_, Errno());
+      return core::ResourceExhausted(
+          "exomapd cannot keep this upload: writing its temporary file failed (the disk beside "
+          "the store is full? its log says why)");
     }
     written += static_cast<size_t>(n);
   }
@@ -78,8 +84,10 @@ core::StatusOr<std::string> UploadSpool::Read(int64_t vertex_id) const {
                               static_cast<off_t>(it->second.offset + read));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      return core::Internal("cannot read back the upload's temporary file in " + directory_ +
-                            ": " + (n == 0 ? std::string("it is shorter than written") : Errno()));
+      spdlog::error("cannot read back an upload's temporary file in {}: {}", directory_,
+                    n == 0 ? std::string("it is shorter than written") : Errno());
+      return core::Internal("exomapd could not read back the upload's temporary file (its log "
+                            "says why); nothing was stored, upload it again");
     }
     read += static_cast<size_t>(n);
   }

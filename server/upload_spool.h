@@ -15,14 +15,15 @@ class UploadSpool {
  public:
   // An empty spool: an anonymous file in `directory` (the store's, so that it is on the
   // store's disk), removed from the directory at once, so that nothing of it is left behind
-  // when the upload ends, fails or the daemon dies. FAILED_PRECONDITION naming the directory
-  // when no file can be made there.
+  // when the upload ends, fails or the daemon dies. UNAVAILABLE when no file can be made
+  // there (the log names the directory and the reason; the client is not told the path).
   static core::StatusOr<std::unique_ptr<UploadSpool>> Create(const std::string& directory);
   ~UploadSpool();  // closes the file; its space goes back to the disk
   UploadSpool(const UploadSpool&) = delete;
   UploadSpool& operator=(const UploadSpool&) = delete;
 
-  // Writes the bytes of vertex `vertex_id`'s keyframe (one per vertex).
+  // Writes the bytes of vertex `vertex_id`'s keyframe (one per vertex); RESOURCE_EXHAUSTED
+  // when the file cannot take them (a full disk).
   core::Status Append(int64_t vertex_id, const std::string& bytes);
 
   // The bytes appended for `vertex_id`; kNotFound when none were.

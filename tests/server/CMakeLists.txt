@@ -40,3 +40,4 @@ add_test(NAME server_call_limits_py COMMAND /usr/bin/python3 -u
 set_tests_properties(server_call_limits_py PROPERTIES TIMEOUT 600 ENVIRONMENT
   "EXOMAPD=$<TARGET_FILE:exomapd>;EXOMAP_PROTO_DIR=${CMAKE_SOURCE_DIR}/proto;EXOMAP_PY_GEN_DIR=${CMAKE_CURRENT_BINARY_DIR}/call_limits_py_gen")
 exomap_add_test(server_admin_deadline_test SOURCES admin_deadline_test.cc LIBS exomap_server)
+exomap_add_test(server_upload_spool_test SOURCES upload_spool_test.cc LIBS exomap_server)
