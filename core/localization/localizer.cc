@@ -63,6 +63,29 @@ PoseHypothesis ToHypothesis(const registration::RegistrationResult& r, const Map
   return h;
 }
 
+// True when the registrations in found[0, registered) fuse into an answer for this query
+// keyframe alone, and every candidate from `registered` on lies within same_place_radius of
+// that answer's base position (see LocalizeOptions::registrations_per_round).
+bool RestShowTheAnswersPlace(const std::vector<std::optional<PoseHypothesis>>& found,
+                             const std::vector<MapVertexKey>& places, size_t registered,
+                             const QueryKeyframe& query, const MapState& state,
+                             const LocalizeOptions& options) {
+  if (registered >= places.size()) return true;
+  std::vector<PoseHypothesis> so_far;
+  for (size_t i = 0; i < registered; ++i) {
+    if (found[i]) so_far.push_back(*found[i]);
+  }
+  if (so_far.empty()) return false;
+  const FusedPose fused = FuseHypotheses(so_far, 1, options.fusion);
+  if (!fused.ok()) return false;
+  const Eigen::Vector3d here = (fused.T_map_odom * query.T_odom_base).translation();
+  for (size_t i = registered; i < places.size(); ++i) {
+    const Eigen::Vector3d there = state.poses.at(places[i]).ToIsometry().translation();
+    if ((there - here).norm() > options.same_place_radius) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 const char* LocalizeFailureName(LocalizeFailure failure) {
@@ -84,6 +107,10 @@ Status LocalizeOptions::Validate() const {
   if (!sift.IsValid(&error)) return InvalidArgument("localize: " + error);
   if (!registration.IsValid(&error)) return InvalidArgument("localize: " + error);
   if (top_k < 1) return InvalidArgument("localize: top_k must be >= 1");
+  if (registrations_per_round < 1) {
+    return InvalidArgument("localize: registrations_per_round must be >= 1");
+  }
+  if (!(same_place_radius >= 0)) return InvalidArgument("localize: same_place_radius must be >= 0");
   if (max_keyframes < 1) return InvalidArgument("localize: max_keyframes must be >= 1");
   if (!(covariance_scale > 0) || !(min_translation_sigma > 0) || !(min_rotation_sigma > 0)) {
     return InvalidArgument("localize: covariance_scale and the sigma floors must be positive");
@@ -137,11 +164,10 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
   auto places = PlaceCandidates(*bow, index, state, options);
   if (!places.ok()) return places.status();
   if (places->empty()) return out;
-  *candidates += static_cast<int>(places->size());
   const PinholeCamera query_camera = PinholeCamera::FromCalibration(query.camera);
 
   std::vector<std::optional<PoseHypothesis>> found(places->size());
-  EXOMAP_RETURN_IF_ERROR(ParallelFor(places->size(), options.workers, [&](size_t i) -> Status {
+  const auto register_candidate = [&](size_t i) -> Status {
     const MapVertexKey& key = (*places)[i];
     const auto camera = index.cameras.find(key.first);
     if (camera == index.cameras.end()) return Status::Ok();
@@ -157,7 +183,15 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
                                candidate.camera, options.registration);
     if (r.ok()) found[i] = ToHypothesis(r, key, state.poses.at(key), query, query_index, options);
     return Status::Ok();
-  }));
+  };
+  const size_t round = static_cast<size_t>(std::max(1, options.registrations_per_round));
+  for (size_t begin = 0; begin < places->size(); begin += round) {
+    const size_t end = std::min(places->size(), begin + round);
+    *candidates += static_cast<int>(end - begin);
+    EXOMAP_RETURN_IF_ERROR(ParallelFor(end - begin, options.workers,
+                                       [&](size_t i) { return register_candidate(begin + i); }));
+    if (RestShowTheAnswersPlace(found, *places, end, query, state, options)) break;
+  }
   // A query whose SIFT failed fails, whether or not a candidate was registered.
   if (!sift_future.get().ok()) return sift_future.get().status();
   for (auto& h : found) {

@@ -95,7 +95,7 @@ SimulatedWalk* LocalizeTest::held_out_ = nullptr;
 
 TEST_F(LocalizeTest, HeldOutKeyframesAreFoundNearTheirTruth) {
   const size_t n = held_out_->header.vertices.size();
-  int queried = 0, within = 0, wrong = 0;
+  int queried = 0, within = 0, wrong = 0, settled_early = 0;
   for (size_t i = 0; i < n; i += 2) {
     LocalizeKeyframe k = Keyframe(i);
     k.T_odom_base.reset();
@@ -103,6 +103,9 @@ TEST_F(LocalizeTest, HeldOutKeyframesAreFoundNearTheirTruth) {
     ASSERT_TRUE(answer.ok()) << answer.status().ToString();
     ++queried;
     if (!answer->localized()) continue;
+    // The first round of two registrations agreed and the other candidates showed the
+    // same place, so they were not registered (LocalizeOptions::registrations_per_round).
+    settled_early += answer->result.candidates <= 2;
     const PoseError e = ErrorAt(answer->result.T_map_base, i);
     within += e.Within(0.10, 2.0);
     wrong += e.translation > 0.5;
@@ -111,6 +114,7 @@ TEST_F(LocalizeTest, HeldOutKeyframesAreFoundNearTheirTruth) {
   }
   EXPECT_GE(within, 0.9 * queried) << within << " of " << queried << " within 10 cm / 2 deg";
   EXPECT_EQ(wrong, 0) << "answers more than 0.5 m off";
+  EXPECT_GE(settled_early, 0.5 * within) << "answers that needed only the first two candidates";
 }
 
 TEST_F(LocalizeTest, FiveKeyframesWithOdometryAreFoundNearTheirTruth) {
