@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +24,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <thread>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
@@ -50,6 +52,7 @@ using exomap::testing::MapTruth;
 struct Args {
   std::string server, store, csv;
   std::vector<std::string> map_dirs, query_dirs, outside_dirs;
+  std::string during_merge;  // a bundle to upload while single keyframes are localized
   int count = 200;
   int window = 5;
 };
@@ -225,6 +228,7 @@ void RunBaseline(const std::string& store_path, const std::vector<Query>& querie
     int candidates = 0;
     exomap::core::localization::LocalizeOptions as_the_merge;
     as_the_merge.sift = exomap::core::registration::SiftOptions{};
+    as_the_merge.registrations_per_round = as_the_merge.top_k;  // every candidate, no early stop
     auto h = exomap::core::localization::HypothesesOf(query, 0, index, *head, **store,
                                                       as_the_merge, &candidates);
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
@@ -232,6 +236,49 @@ void RunBaseline(const std::string& store_path, const std::vector<Query>& querie
   }
   std::printf("%-24s %5zu queries  p50 %.0f ms  p99 %.0f ms\n", "baseline (in process)",
               ms.size(), Percentile(ms, 0.5), Percentile(ms, 0.99));
+}
+
+// Localize during a merge: uploads `bundle` and, while its merge runs, localizes the
+// single-keyframe queries again, back to back; each answer that started after the upload
+// was stored and ended before the merge did is compared with the same query's idle time
+// from `idle` (same run, same daemon). The excess is what a merge costs a query: sharing
+// the 2 cores, and any wait on something the merge holds.
+void RunDuringMerge(exomap::client::ExomapClient& client,
+                    exomap::client::LocalizationClient& localizer,
+                    const std::vector<Query>& queries, const Tally& idle,
+                    const std::string& bundle) {
+  std::atomic<bool> merging{false}, merged{false};
+  std::string outcome;
+  double merge_s = 0;
+  std::thread uploader([&] {
+    auto up = client.UploadBundle(bundle);
+    if (!up.ok()) Die(up.status().ToString());
+    const auto start = Clock::now();
+    merging = true;
+    auto done = client.WatchSession(up->session.id);
+    merge_s = std::chrono::duration<double>(Clock::now() - start).count();
+    outcome = done.ok() ? exomap::core::SessionStateName(done->state) : done.status().ToString();
+    merged = true;
+  });
+  std::vector<double> during, idle_same, excess;
+  for (size_t i = 0; !merged; i = (i + 1) % queries.size()) {
+    const std::vector<LocalizeKeyframe> keyframes = KeyframesOf(queries[i]);
+    const bool started_in_merge = merging;
+    const auto start = Clock::now();
+    auto answer = localizer.Localize(keyframes, queries[i].walk->header.camera);
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    if (!answer.ok()) Die(answer.status().ToString());
+    if (!started_in_merge || merged) continue;
+    during.push_back(ms);
+    idle_same.push_back(idle.ms[i]);
+    excess.push_back(ms - idle.ms[i]);
+  }
+  uploader.join();
+  std::printf("during a merge (%s, %.1f s): %zu queries  p50 %.0f ms  p99 %.0f ms; the same "
+              "queries idle p50 %.0f ms  p99 %.0f ms; excess p50 %.0f ms  p99 %.0f ms  max %.0f ms\n",
+              outcome.c_str(), merge_s, during.size(), Percentile(during, 0.5),
+              Percentile(during, 0.99), Percentile(idle_same, 0.5), Percentile(idle_same, 0.99),
+              Percentile(excess, 0.5), Percentile(excess, 0.99), Percentile(excess, 1.0));
 }
 
 }  // namespace
@@ -246,6 +293,9 @@ int main(int argc, char** argv) {
   app.add_option("--outside", a.outside_dirs, "scenario folders of another building");
   app.add_option("--count", a.count, "queries of each kind")->capture_default_str();
   app.add_option("--window", a.window, "keyframes of a multi-keyframe query")->capture_default_str();
+  app.add_option("--during-merge", a.during_merge,
+                 "a bundle (not in the map) to upload at the end; single keyframes are "
+                 "localized again while it merges");
   CLI11_PARSE(app, argc, argv);
 
   exomap::client::ExomapClient client(a.server);
@@ -261,7 +311,8 @@ int main(int argc, char** argv) {
   exomap::client::LocalizationClient localizer(client.channel(), std::chrono::seconds(30));
   const std::vector<Query> singles = SampleQueries(query_walks, a.count, 1);
   const std::vector<Query> multis = SampleQueries(query_walks, a.count, a.window);
-  RunLocalize(localizer, singles, truth, true, "Localize 1 keyframe").Print();
+  const Tally single = RunLocalize(localizer, singles, truth, true, "Localize 1 keyframe");
+  single.Print();
   RunLocalize(localizer, multis, truth, true, "Localize " + std::to_string(a.window) + " keyframes")
       .Print();
   if (!outside_walks.empty()) {
@@ -272,5 +323,6 @@ int main(int argc, char** argv) {
   }
   RunTracking(localizer, query_walks, truth).Print();
   if (!a.store.empty()) RunBaseline(a.store, singles);
+  if (!a.during_merge.empty()) RunDuringMerge(client, localizer, singles, single, a.during_merge);
   return 0;
 }
