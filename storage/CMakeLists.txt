@@ -6,6 +6,7 @@ add_library(exomap_storage STATIC
   map_blob_rows.cc
   map_rows.cc
   migrations.cc
+  prepared_keyframe.cc
   row_codec.cc
   session_digest.cc
   session_rows.cc

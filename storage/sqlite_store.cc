@@ -15,6 +15,7 @@
 #include "storage/map_blob_rows.h"
 #include "storage/map_rows.h"
 #include "storage/migrations.h"
+#include "storage/prepared_keyframe.h"
 #include "storage/session_rows.h"
 #include "storage/submap_rows.h"
 #include "storage/sqlite_db.h"
@@ -157,7 +158,7 @@ class SqliteStoreImpl : public SqliteStore {
   StatusOr<core::PutSessionResult> PutSessionFrom(const core::SessionHeader& header,
                                                   int64_t keyframe_count,
                                                   const std::string& content_digest,
-                                                  const KeyframeSource& next) override;
+                                                  const PreparedSource& next) override;
   StatusOr<core::SessionSummary> GetSessionSummary(const std::string& id) override {
     return WithReader([&](Db* db) { return ReadSummary(db, id); });
   }
@@ -279,7 +280,7 @@ StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSession(const core::Session
 
 StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionFrom(
     const core::SessionHeader& header, int64_t keyframe_count, const std::string& content_digest,
-    const KeyframeSource& next) {
+    const PreparedSource& next) {
   const std::string& id = header.id;
   if (id.empty()) return core::InvalidArgument("the session has no id");
   if (content_digest.empty()) return core::InvalidArgument("the content digest is empty");
@@ -296,14 +297,17 @@ StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionFrom(
                         &result.summary));
   int64_t blob_bytes = 0;
   for (int64_t i = 0; i < keyframe_count; ++i) {
-    StatusOr<std::optional<core::Keyframe>> keyframe = next();
-    if (!keyframe.ok()) return keyframe.status();
-    if (!*keyframe) return core::Internal("the upload yielded fewer keyframes than it counted");
-    std::vector<EncodedBlob> blobs;
-    EXOMAP_RETURN_IF_ERROR(EncodeKeyframe(**keyframe, &blobs, &blob_bytes));
-    for (const EncodedBlob& blob : blobs) EXOMAP_RETURN_IF_ERROR(InsertBlob(&writer_, id, blob));
+    StatusOr<std::optional<std::string>> prepared = next();
+    if (!prepared.ok()) return prepared.status();
+    if (!*prepared) return core::Internal("the upload yielded fewer keyframes than it counted");
+    StatusOr<std::vector<EncodedBlob>> blobs = ParsePreparedKeyframe(**prepared);
+    if (!blobs.ok()) return blobs.status();
+    for (const EncodedBlob& blob : *blobs) {
+      blob_bytes += static_cast<int64_t>(blob.stored().size());
+      EXOMAP_RETURN_IF_ERROR(InsertBlob(&writer_, id, blob));
+    }
   }
-  StatusOr<std::optional<core::Keyframe>> extra = next();
+  StatusOr<std::optional<std::string>> extra = next();
   if (!extra.ok()) return extra.status();
   if (*extra) return core::Internal("the upload yielded more keyframes than it counted");
   EXOMAP_RETURN_IF_ERROR(AddBlobBytes(&writer_, id, blob_bytes));

@@ -53,18 +53,20 @@ class SqliteStore : public core::SessionStore, public core::MapStore {
   // Opens (creating if needed) the database at `path` and migrates it to the newest schema.
   static core::StatusOr<std::unique_ptr<SqliteStore>> Open(const std::filesystem::path& path,
                                                            const StoreOptions& options = {});
-  // The keyframes of a session for PutSessionFrom: the next one, nullopt after the last, or
-  // an error (which stores nothing).
-  using KeyframeSource = std::function<core::StatusOr<std::optional<core::Keyframe>>()>;
+  // The keyframes of a session for PutSessionFrom, each as PrepareKeyframe made it
+  // (storage/prepared_keyframe.h): the next one, nullopt after the last, or an error (which
+  // stores nothing).
+  using PreparedSource = std::function<core::StatusOr<std::optional<std::string>>()>;
 
-  // PutSession for a session too big to hold in memory: `header` and the keyframes `next`
-  // yields, each compressed and inserted before the next is read, so one keyframe is held
-  // at a time. All in one transaction, or nothing; the same id with the same digest returns
-  // the stored summary (already_stored, `next` never called), another digest kAlreadyExists.
+  // PutSession for a session too big to hold in memory: `header` and the prepared keyframes
+  // `next` yields, each inserted before the next is read, so one keyframe is held at a time
+  // (their checksums and compression were done by PrepareKeyframe, before the write lock).
+  // All in one transaction, or nothing; the same id with the same digest returns the stored
+  // summary (already_stored, `next` never called), another digest kAlreadyExists.
   // `keyframe_count` is stored as the session's count; `next` must yield that many.
   virtual core::StatusOr<core::PutSessionResult> PutSessionFrom(
       const core::SessionHeader& header, int64_t keyframe_count,
-      const std::string& content_digest, const KeyframeSource& next) = 0;
+      const std::string& content_digest, const PreparedSource& next) = 0;
   // Returns the counters since Open.
   virtual StoreStats stats() const = 0;
   // Returns the schema version the database is at.

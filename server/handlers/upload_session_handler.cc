@@ -13,6 +13,7 @@
 #include "server/upload_spool.h"
 #include "server/merge_queue.h"
 #include "server/session_id.h"
+#include "storage/prepared_keyframe.h"
 #include "storage/session_digest.h"
 #include "storage/sqlite_store.h"
 
@@ -149,13 +150,21 @@ core::StatusOr<core::Keyframe> SpooledKeyframe(const UploadSpool& spool, int64_t
   return convert::FromProto(message);
 }
 
-// The session's content digest (storage::SessionDigest), a spooled keyframe at a time.
-core::StatusOr<std::string> DigestOf(const core::SessionHeader& header, const UploadSpool& spool) {
-  storage::SessionDigester digester(header, spool.keyframes().size());
-  for (const auto& [vertex_id, extent] : spool.keyframes()) {
-    core::StatusOr<core::Keyframe> keyframe = SpooledKeyframe(spool, vertex_id);
+// Reads the spooled keyframes back in vertex order, a keyframe at a time: returns the
+// session's content digest (storage::SessionDigest) and writes each keyframe, prepared for
+// the store (checksums, compression: storage::PrepareKeyframe), to `prepared`, so that the
+// store's write lock is held only for the inserts. `raw` is closed (its disk freed) after.
+core::StatusOr<std::string> DigestAndPrepare(const core::SessionHeader& header,
+                                             std::unique_ptr<UploadSpool> raw,
+                                             UploadSpool* prepared) {
+  storage::SessionDigester digester(header, raw->keyframes().size());
+  for (const auto& [vertex_id, extent] : raw->keyframes()) {
+    core::StatusOr<core::Keyframe> keyframe = SpooledKeyframe(*raw, vertex_id);
     if (!keyframe.ok()) return keyframe.status();
     digester.Add(*keyframe);
+    core::StatusOr<std::string> bytes = storage::PrepareKeyframe(*keyframe);
+    if (!bytes.ok()) return bytes.status();
+    EXOMAP_RETURN_IF_ERROR(prepared->Append(vertex_id, *bytes));
   }
   std::string digest = digester.Finish();
   if (digest.empty()) return core::ResourceExhausted("SHA-256 failed (out of memory?)");
@@ -165,18 +174,22 @@ core::StatusOr<std::string> DigestOf(const core::SessionHeader& header, const Up
 // Stores the header and the spooled keyframes in one transaction, a keyframe at a time.
 core::StatusOr<core::PutSessionResult> StoreSpooled(ServiceContext& ctx,
                                                     const core::SessionHeader& header,
-                                                    const UploadSpool& spool) {
+                                                    std::unique_ptr<UploadSpool> raw) {
   if (ctx.sqlite == nullptr) return core::Internal("exomapd has no store to upload into");
-  core::StatusOr<std::string> digest = DigestOf(header, spool);
+  core::StatusOr<std::unique_ptr<UploadSpool>> prepared =
+      UploadSpool::Create(SpoolDirectoryOf(ctx.config.store_path));
+  if (!prepared.ok()) return prepared.status();
+  const UploadSpool& spool = **prepared;
+  core::StatusOr<std::string> digest = DigestAndPrepare(header, std::move(raw), prepared->get());
   if (!digest.ok()) return digest.status();
   auto next = spool.keyframes().begin();
   return ctx.sqlite->PutSessionFrom(
       header, static_cast<int64_t>(spool.keyframes().size()), *digest,
-      [&]() -> core::StatusOr<std::optional<core::Keyframe>> {
-        if (next == spool.keyframes().end()) return std::optional<core::Keyframe>();
-        core::StatusOr<core::Keyframe> keyframe = SpooledKeyframe(spool, (next++)->first);
-        if (!keyframe.ok()) return keyframe.status();
-        return std::optional<core::Keyframe>(std::move(keyframe).value());
+      [&]() -> core::StatusOr<std::optional<std::string>> {
+        if (next == spool.keyframes().end()) return std::optional<std::string>();
+        core::StatusOr<std::string> bytes = spool.Read((next++)->first);
+        if (!bytes.ok()) return bytes.status();
+        return std::optional<std::string>(std::move(bytes).value());
       });
 }
 
@@ -232,7 +245,7 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
                  BoundedMessage(status.error_message()));
     return status;
   }
-  core::StatusOr<core::PutSessionResult> put = StoreSpooled(ctx, header, *spool);
+  core::StatusOr<core::PutSessionResult> put = StoreSpooled(ctx, header, std::move(spool));
   if (!put.ok()) {
     spdlog::warn("upload of session {} not stored: {}", header.id,
                  BoundedMessage(put.status().ToString()));

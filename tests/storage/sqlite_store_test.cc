@@ -8,6 +8,7 @@
 #include "core/store/cloud_blob.h"
 #include "storage/blob_codec.h"
 #include "storage/migrations.h"
+#include "storage/prepared_keyframe.h"
 #include "storage/session_digest.h"
 #include "tests/storage/store_test_util.h"
 
@@ -83,13 +84,15 @@ TEST(SqliteStoreTest, RoundTripKeepsHeaderAndEveryBlobByteForByte) {
   EXPECT_EQ(store->GetSessionHeader("no-such-id").status().code(), StatusCode::kNotFound);
 }
 
-// The keyframes of `s` one at a time, as PutSessionFrom reads them; `fail_at` >= 0 makes
-// that keyframe an error instead.
-SqliteStore::KeyframeSource KeyframesOf(const core::Session& s, size_t* next, int fail_at = -1) {
-  return [&s, next, fail_at]() -> core::StatusOr<std::optional<core::Keyframe>> {
+// The keyframes of `s` one at a time, prepared as PutSessionFrom reads them; `fail_at` >= 0
+// makes that keyframe an error instead.
+SqliteStore::PreparedSource KeyframesOf(const core::Session& s, size_t* next, int fail_at = -1) {
+  return [&s, next, fail_at]() -> core::StatusOr<std::optional<std::string>> {
     if (static_cast<int>(*next) == fail_at) return core::Internal("the spool broke");
-    if (*next == s.keyframes.size()) return std::optional<core::Keyframe>();
-    return std::optional<core::Keyframe>(s.keyframes[(*next)++]);
+    if (*next == s.keyframes.size()) return std::optional<std::string>();
+    core::StatusOr<std::string> prepared = PrepareKeyframe(s.keyframes[(*next)++]);
+    if (!prepared.ok()) return prepared.status();
+    return std::optional<std::string>(std::move(prepared).value());
   };
 }
 
@@ -114,6 +117,8 @@ TEST(SqliteStoreTest, ASessionPutAKeyframeAtATimeIsStoredAsAWholeOne) {
       EXPECT_EQ(BlobOrEmpty(streamed.get(), s.header.id, k.vertex_id, kind),
                 BlobOrEmpty(whole.get(), s.header.id, k.vertex_id, kind));
     }
+    EXPECT_EQ(streamed->GetBlob(s.header.id, k.vertex_id, BlobKind::kRight).ok(),
+              !k.right_png.empty());
   }
   // Retried: the stored summary, the keyframes not read again.
   size_t retried = 0;
@@ -138,6 +143,25 @@ TEST(SqliteStoreTest, ASessionPutAKeyframeAtATimeStoresNothingWhenAKeyframeFails
   EXPECT_FALSE(short_count.ok());
   EXPECT_EQ(store->GetSessionSummary(s.header.id).status().code(), StatusCode::kNotFound);
   EXPECT_EQ(PutOrDie(store.get(), s).upload_seq, 1);
+}
+
+TEST(SqliteStoreTest, ADamagedPreparedKeyframeStoresNothing) {
+  TempDir dir;
+  auto store = OpenOrDie(dir.File("store.db"));
+  ASSERT_NE(store, nullptr);
+  const core::Session s = MakeSession(SessionId(1), 1, 500, 20, 1);
+  auto prepared = PrepareKeyframe(s.keyframes[0]);
+  ASSERT_TRUE(prepared.ok());
+  std::string cut = prepared->substr(0, prepared->size() - 3);
+  bool given = false;
+  auto put = store->PutSessionFrom(s.header, 1, SessionDigest(s),
+                                   [&]() -> core::StatusOr<std::optional<std::string>> {
+                                     if (given) return std::optional<std::string>();
+                                     given = true;
+                                     return std::optional<std::string>(cut);
+                                   });
+  EXPECT_EQ(put.status().code(), StatusCode::kDataLoss);
+  EXPECT_EQ(store->GetSessionSummary(s.header.id).status().code(), StatusCode::kNotFound);
 }
 
 TEST(SqliteStoreTest, CloudsAreStoredCompressed) {

@@ -1,0 +1,22 @@
+#pragma once
+// A keyframe as the store keeps it (each part checksummed, the cloud compressed), in bytes
+// that an upload sets aside until the store writes them: the costly part of storing a
+// keyframe is done before the store's write lock is taken.
+
+#include <string>
+#include <vector>
+
+#include "core/common/status.h"
+#include "core/session/session.h"
+#include "storage/blob_rows.h"
+
+namespace exomap::storage {
+
+// The blobs of `keyframe` (colour, depth, right, cloud; absent parts none) in one string.
+core::StatusOr<std::string> PrepareKeyframe(const core::Keyframe& keyframe);
+
+// The blobs PrepareKeyframe made, owning their bytes; kDataLoss when `prepared` is not
+// what it made (a damaged temporary file).
+core::StatusOr<std::vector<EncodedBlob>> ParsePreparedKeyframe(const std::string& prepared);
+
+}  // namespace exomap::storage
