@@ -24,9 +24,9 @@ inline core::Status CheckDeadline(CallDeadline deadline, const std::string& acti
       std::chrono::system_clock::now() + kDeadlineMargin < deadline) {
     return core::Status::Ok();
   }
-  return core::Status(core::StatusCode::kDeadlineExceeded,
-                      "the call's deadline passed before " + action +
-                          " could be applied; nothing was changed");
+  return core::Status(
+      core::StatusCode::kDeadlineExceeded,
+      "the call's deadline passed before " + action + " could be applied; nothing was changed");
 }
 
 }  // namespace exomap::server

@@ -45,7 +45,7 @@ class CallSlots {
   const std::string config_key_;
   const int limit_;
   std::atomic<int> in_use_{0};
-  std::atomic<int64_t> refused_{0};                          // calls refused since the start
+  std::atomic<int64_t> refused_{0};                           // calls refused since the start
   std::atomic<int64_t> last_warning_s_{-(int64_t{1} << 40)};  // steady clock, seconds
 };
 

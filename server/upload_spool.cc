@@ -86,8 +86,9 @@ core::StatusOr<std::string> UploadSpool::Read(int64_t vertex_id) const {
     if (n <= 0) {
       spdlog::error("cannot read back an upload's temporary file in {}: {}", directory_,
                     n == 0 ? std::string("it is shorter than written") : Errno());
-      return core::Internal("exomapd could not read back the upload's temporary file (its log "
-                            "says why); nothing was stored, upload it again");
+      return core::Internal(
+          "exomapd could not read back the upload's temporary file (its log "
+          "says why); nothing was stored, upload it again");
     }
     read += static_cast<size_t>(n);
   }

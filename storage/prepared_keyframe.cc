@@ -54,10 +54,11 @@ core::Status Damaged() {
 
 core::StatusOr<std::string> PrepareKeyframe(const core::Keyframe& k) {
   const std::string cloud = core::EncodeCloudBlob(k.cloud);
-  const std::pair<core::BlobKind, std::string_view> parts[] = {{core::BlobKind::kColor, k.color_png},
-                                                               {core::BlobKind::kDepth, k.depth_png},
-                                                               {core::BlobKind::kRight, k.right_png},
-                                                               {core::BlobKind::kCloud, cloud}};
+  const std::pair<core::BlobKind, std::string_view> parts[] = {
+      {core::BlobKind::kColor, k.color_png},
+      {core::BlobKind::kDepth, k.depth_png},
+      {core::BlobKind::kRight, k.right_png},
+      {core::BlobKind::kCloud, cloud}};
   std::string out;
   for (const auto& [kind, bytes] : parts) {
     if (bytes.empty()) continue;

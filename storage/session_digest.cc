@@ -118,7 +118,9 @@ SessionDigester::SessionDigester(const core::SessionHeader& header, uint64_t key
 
 SessionDigester::~SessionDigester() = default;
 
-void SessionDigester::Add(const core::Keyframe& keyframe) { HashKeyframe(keyframe, &impl_->hasher); }
+void SessionDigester::Add(const core::Keyframe& keyframe) {
+  HashKeyframe(keyframe, &impl_->hasher);
+}
 
 std::string SessionDigester::Finish() { return impl_->hasher.HexDigest(); }
 

@@ -137,8 +137,8 @@ class SqliteStoreImpl : public SqliteStore {
 
   // In a write transaction: the stored result when session `id` is stored with
   // `content_digest` already, none when it is not stored, kAlreadyExists for other content.
-  StatusOr<std::optional<core::PutSessionResult>> StoredAlready(const std::string& id,
-                                                                 const std::string& content_digest) {
+  StatusOr<std::optional<core::PutSessionResult>> StoredAlready(
+      const std::string& id, const std::string& content_digest) {
     StatusOr<core::SessionSummary> existing = ReadSummary(&writer_, id);
     if (existing.ok()) {
       if (existing->content_digest != content_digest) {

@@ -97,8 +97,9 @@ TEST(ConfigTest, CallBoundsAreReadCheckedAndTyposNamed) {
   EXPECT_EQ(config.calls.max_streams, 5);
   EXPECT_DOUBLE_EQ(config.calls.upload_idle_timeout_seconds, 0.25);
   EXPECT_TRUE(ValidateConfig(config).ok());
-  EXPECT_THAT(LoadConfigFile(WriteTemp("callstypo", "calls:\n  max_upload: 2\n"), &config).message(),
-              HasSubstr("unknown key 'calls.max_upload'"));
+  EXPECT_THAT(
+      LoadConfigFile(WriteTemp("callstypo", "calls:\n  max_upload: 2\n"), &config).message(),
+      HasSubstr("unknown key 'calls.max_upload'"));
   EXPECT_THAT(LoadConfigFile(WriteTemp("callsbad", "calls:\n  max_streams: many\n"), &config)
                   .message(),
               HasSubstr("calls.max_streams"));
