@@ -41,3 +41,11 @@ set_tests_properties(server_call_limits_py PROPERTIES TIMEOUT 600 ENVIRONMENT
   "EXOMAPD=$<TARGET_FILE:exomapd>;EXOMAP_PROTO_DIR=${CMAKE_SOURCE_DIR}/proto;EXOMAP_PY_GEN_DIR=${CMAKE_CURRENT_BINARY_DIR}/call_limits_py_gen")
 exomap_add_test(server_admin_deadline_test SOURCES admin_deadline_test.cc LIBS exomap_server)
 exomap_add_test(server_upload_spool_test SOURCES upload_spool_test.cc LIBS exomap_server)
+
+# The Python client (client/python), pip-installed offline into a temporary venv, against a
+# real exomapd: same path as `exomap plan --json`. Exit code 77 (skipped) only without
+# python3-grpcio.
+add_test(NAME server_python_client_py COMMAND /usr/bin/python3 -u
+  ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py -v)
+set_tests_properties(server_python_client_py PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77
+  ENVIRONMENT "EXOMAPD=$<TARGET_FILE:exomapd>;EXOMAP_CLI=$<TARGET_FILE:exomap>;EXOMAP_SIM=$<TARGET_FILE:exomap-sim>;EXOMAP_PY_CLIENT_DIR=${CMAKE_SOURCE_DIR}/client/python")
