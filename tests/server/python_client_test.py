@@ -13,7 +13,8 @@ exomapd on a loopback port with a temporary store:
   - plans from the demo's start to the label "office" and gets the path `exomap plan --json`
     gives on the same daemon (waypoints and length within 1 mm);
   - localizes one of the walk's keyframes in the map;
-  - a missing bundle folder is an error naming it, found before any call.
+  - a missing bundle folder is an error naming it, found before any call; a missing
+    keyframe file cancels the upload midway, names the file and stores nothing.
 
 Environment (tests/server/CMakeLists.txt): EXOMAPD, EXOMAP_CLI, EXOMAP_SIM,
 EXOMAP_PY_CLIENT_DIR (client/python). Exits 77 (skipped) only when
@@ -177,6 +178,19 @@ class PythonClientTest(unittest.TestCase):
             nowhere.upload_bundle(headerless)
         self.assertEqual(raised.exception.message, "session.yaml: missing")
         nowhere.close()
+
+    def test_4_a_bad_keyframe_file_cancels_the_upload_and_names_the_file(self):
+        broken = os.path.join(self.tmp, "broken-s1")
+        shutil.copytree(os.path.join(self.demo, "s1"), broken)
+        os.remove(os.path.join(broken, "keyframes", "5", "cloud.ply"))
+        before = self.client.list_sessions()
+        calls = []
+        with self.assertRaises(self.exomap.ExomapError) as raised:
+            self.client.upload_bundle(broken, progress=lambda sent, total: calls.append(sent))
+        self.assertTrue(raised.exception.local)
+        self.assertEqual(raised.exception.message, "keyframes/5/cloud.ply: missing")
+        self.assertEqual(calls, [1, 2, 3, 4, 5])  # vertices 0-4 were sent
+        self.assertEqual(self.client.list_sessions(), before)
 
 
 if __name__ == "__main__":

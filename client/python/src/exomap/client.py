@@ -217,31 +217,34 @@ class Client:
         """Uploads the bundle in `directory` as `exomap upload` does: the header is read and
         checked before anything is sent, then one keyframe at a time is read and streamed.
         `progress(sent, total)` is called after each keyframe is handed to gRPC (from
-        gRPC's sending thread). A bad keyframe file cancels the upload (nothing is stored)
-        and raises the local error naming the file."""
+        gRPC's sending thread; what it raises cancels the upload and is raised here). A bad
+        keyframe file cancels the upload (nothing is stored) and raises the local error
+        naming the file."""
         directory = os.fspath(directory)
         header = bundle.open_bundle(directory)
-        local_error: List[ExomapError] = []
+        # gRPC runs this generator on its own thread and, when it raises, only cancels the
+        # call: the exception (a bad keyframe file, or one from `progress`) is kept here.
+        raised: List[BaseException] = []
 
         def requests() -> Iterator[session_service_pb2.UploadSessionRequest]:
-            yield session_service_pb2.UploadSessionRequest(header=header)
-            total = len(header.vertices)
-            for i, vertex in enumerate(header.vertices):
-                try:
+            try:
+                yield session_service_pb2.UploadSessionRequest(header=header)
+                total = len(header.vertices)
+                for i, vertex in enumerate(header.vertices):
                     keyframe = bundle.read_keyframe(directory, vertex.id)
-                except ExomapError as error:
-                    local_error.append(error)
-                    raise
-                yield session_service_pb2.UploadSessionRequest(keyframe=keyframe)
-                if progress:
-                    progress(i + 1, total)
+                    yield session_service_pb2.UploadSessionRequest(keyframe=keyframe)
+                    if progress:
+                        progress(i + 1, total)
+            except Exception as error:
+                raised.append(error)
+                raise
 
         try:
             response = self._sessions.UploadSession(requests(), timeout=UPLOAD_TIMEOUT_S,
                                                     metadata=self._metadata)
         except grpc.RpcError as error:
-            if local_error:
-                raise local_error[0] from None
+            if raised:
+                raise raised[0] from None
             raise ExomapError.from_rpc(error) from None
         return UploadResult(Session.from_proto(response.session), response.already_stored)
 
