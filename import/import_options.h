@@ -5,6 +5,9 @@
 #include <functional>
 #include <string>
 
+#include "core/common/status.h"
+#include "core/session/session.h"
+
 namespace exomap::import {
 
 struct KeyframeOptions {
@@ -52,6 +55,11 @@ struct ImportOptions {
   std::function<void(const std::string&)> log;
   // Progress over the source's frames; may be empty.
   std::function<void(int done, int total)> progress;
+  // Where each keyframe goes as soon as it is built and validated, in vertex order (e.g.
+  // client::BundleWriter::AddKeyframe); an error stops the import. When set, the importer's
+  // session holds the header only, so memory does not grow with the keyframes. Empty: the
+  // session holds every keyframe.
+  std::function<core::Status(const core::Keyframe&)> keyframe_sink;
 };
 
 }  // namespace exomap::import

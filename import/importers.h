@@ -1,6 +1,8 @@
 #pragma once
 // The importers: each reads one kind of recording and returns a validated session
-// (docs/recordings.md). Write it with client::WriteBundle.
+// (docs/recordings.md). Write it with client::WriteBundle, or stream its keyframes into a
+// client::BundleWriter as they are built (ImportOptions::keyframe_sink) and finish the
+// bundle with the returned header.
 
 #include <filesystem>
 #include <string>

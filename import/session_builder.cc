@@ -178,9 +178,14 @@ core::Status SessionBuilder::Add(const KeyframeInput& in) {
   for (size_t i = 0; i < near.size() && floor_sample_.size() < kMaxFloorPoints; i += step) {
     floor_sample_.push_back(in.T_m_b * near[i].cast<double>());
   }
+  EXOMAP_RETURN_IF_ERROR(core::ValidateKeyframe(k, h.camera));
+  if (options_.keyframe_sink) {
+    EXOMAP_RETURN_IF_ERROR(options_.keyframe_sink(k));
+  } else {
+    session_.keyframes.push_back(std::move(k));
+  }
   h.vertices.push_back(v);
   covariances_.push_back(in.pose_covariance);
-  session_.keyframes.push_back(std::move(k));
   return core::Status::Ok();
 }
 
@@ -261,9 +266,6 @@ core::StatusOr<core::Session> SessionBuilder::Finish() {
     h.started_at_ms = std::llround(h.vertices.front().timestamp * 1000.0);
   }
   EXOMAP_RETURN_IF_ERROR(core::ValidateSessionHeader(h));
-  for (const core::Keyframe& k : session_.keyframes) {
-    EXOMAP_RETURN_IF_ERROR(core::ValidateKeyframe(k, h.camera));
-  }
   return std::move(session_);
 }
 

@@ -52,16 +52,18 @@ class SessionBuilder {
   SessionBuilder(const ImportOptions& options, const core::CameraCalibration& camera,
                  std::string device, std::string id_text);
 
-  // Encodes the images (depth as 16-bit millimetres) and the cloud; keyframes must come in
-  // increasing time.
+  // Encodes the images (depth as 16-bit millimetres) and the cloud, validates the keyframe
+  // as the server would, and hands it to options.keyframe_sink (kept in the session when
+  // there is none); keyframes must come in increasing time.
   core::Status Add(const KeyframeInput& input);
   // An IMU specific-force sample rotated into the map frame (for the gravity check).
   void AddImuSample(const Eigen::Vector3d& specific_force_m) { imu_.push_back(specific_force_m); }
-  int keyframes() const { return static_cast<int>(session_.keyframes.size()); }
+  int keyframes() const { return static_cast<int>(session_.header.vertices.size()); }
 
   // Labels, edges and the gravity check: refuses (FailedPrecondition, naming the tilt in
   // degrees) a frame tilted more than max_tilt_deg unless options.gravity.align, which
-  // rotates every pose so that up is +z. The session is then validated as the server would.
+  // rotates every pose so that up is +z. The header is then validated as the server would.
+  // The session holds the keyframes unless they went to options.keyframe_sink.
   core::StatusOr<core::Session> Finish();
 
  private:

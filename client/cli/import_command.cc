@@ -84,10 +84,16 @@ void AddCommonOptions(CLI::App* cmd, ImportArgs* a) {
       ->capture_default_str();
 }
 
-// Runs one import; --frames was checked when parsed (FrameRange).
+// Runs one import; --frames was checked when parsed (FrameRange). Each keyframe is written
+// into OUT.partial as soon as it is built (BundleWriter), so memory does not grow with the
+// keyframes; OUT appears, whole, only when the import succeeds.
 int Run(ImportArgs& a, const std::function<core::StatusOr<core::Session>()>& import) {
   core::Status frames = ParseFrames(a.frames, &a.options);
   if (!frames.ok()) return UsageError("--frames: " + frames.message());
+  auto writer = BundleWriter::Create(a.out);
+  if (!writer.ok()) return Fail(writer.status());
+  BundleWriter& bundle = **writer;
+  a.options.keyframe_sink = [&bundle](const core::Keyframe& k) { return bundle.AddKeyframe(k); };
   const bool tty = isatty(fileno(stderr));
   a.options.log = [](const std::string& line) { std::cerr << line << "\n"; };
   int last_shown = -1;
@@ -100,14 +106,14 @@ int Run(ImportArgs& a, const std::function<core::StatusOr<core::Session>()>& imp
     };
   }
   auto session = import();
-  if (!session.ok()) return Fail(session.status());
-  core::Status written = WriteBundle(*session, a.out);
+  if (!session.ok()) return Fail(session.status());  // the writer removes OUT.partial
+  core::Status written = bundle.Finish(session->header);
   if (!written.ok()) return Fail(written);
   auto check = ReadBundleHeader(a.out);
   if (!check.ok()) return Fail(check.status());
   std::cout << "wrote " << a.out << ": session " << session->header.id << ", "
-            << session->keyframes.size() << " keyframes, " << session->header.edges.size()
-            << " odometry edges\n";
+            << session->header.vertices.size() << " keyframes, "
+            << session->header.edges.size() << " odometry edges\n";
   return 0;
 }
 

@@ -317,6 +317,17 @@ TEST(BundleImportCli, Rosbag2PicksTopicsWritesAValidBundleAndNamesMissingTopics)
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("missing topic /wheel_odom (--odom-topic)"), std::string::npos)
       << missing.err;
+  // Refused by the gravity check once every keyframe has been written: no bundle is left,
+  // half or whole.
+  const fs::path refused = tmp.path() / "refused";
+  CommandResult tilted =
+      RunBinary("exomap", {"bundle", "import", "rosbag2", (bags / "loop_pairs_db3").string(),
+                           "--out", refused.string(), "--keyframe-interval", "0", "--max-tilt",
+                           "0"});
+  EXPECT_EQ(tilted.exit_code, 1);
+  EXPECT_NE(tilted.err.find("against gravity"), std::string::npos) << tilted.err;
+  EXPECT_FALSE(fs::exists(refused));
+  EXPECT_FALSE(fs::exists(refused.string() + ".partial"));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 
 #include "import/gravity.h"
 #include "import/keyframe_selection.h"
@@ -77,11 +78,15 @@ TEST(CloudFromDepth, BackProjectsIntoTheBaseFrameAndDownsamples) {
   EXPECT_LT(CloudFromDepth(FloorDepth(cam), cam, o).size(), cloud.size() / 4);
 }
 
-// Three keyframes walking 0.5 m forward in a map frame tilted by `tilt_deg` about x.
-core::StatusOr<core::Session> Walk(double tilt_deg, bool align, std::vector<std::string>* log) {
+// Three keyframes walking 0.5 m forward in a map frame tilted by `tilt_deg` about x; `sink`
+// becomes ImportOptions::keyframe_sink.
+core::StatusOr<core::Session> Walk(
+    double tilt_deg, bool align, std::vector<std::string>* log,
+    std::function<core::Status(const core::Keyframe&)> sink = {}) {
   ImportOptions o;
   o.gravity.align = align;
   o.log = [log](const std::string& line) { log->push_back(line); };
+  o.keyframe_sink = std::move(sink);
   const core::CameraCalibration cam = FloorCamera();
   SessionBuilder builder(o, cam, "test", "walk");
   const Eigen::Isometry3d tilt(Eigen::AngleAxisd(tilt_deg * M_PI / 180, Eigen::Vector3d::UnitX()));
@@ -91,7 +96,7 @@ core::StatusOr<core::Session> Walk(double tilt_deg, bool align, std::vector<std:
     in.T_m_b = tilt * Pose(0.5 * i, 0, 5 * i);
     in.color = cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(100 + i));
     in.depth = FloorDepth(cam);
-    EXPECT_TRUE(builder.Add(in).ok());
+    EXOMAP_RETURN_IF_ERROR(builder.Add(in));
   }
   return builder.Finish();
 }
@@ -121,6 +126,33 @@ TEST(GravityCheck, AlignsATiltedFrameToGravity) {
   auto level = Walk(0.0, false, &log);
   ASSERT_TRUE(level.ok()) << level.status().ToString();
   EXPECT_NE(log.back().find("tilted 0.0 deg"), std::string::npos) << log.back();
+}
+
+TEST(SessionBuilder, HandsEachKeyframeToTheSinkInsteadOfKeepingIt) {
+  std::vector<std::string> log;
+  auto kept = Walk(0.0, false, &log);
+  ASSERT_TRUE(kept.ok()) << kept.status().ToString();
+  std::vector<core::Keyframe> sunk;
+  auto streamed = Walk(0.0, false, &log, [&](const core::Keyframe& k) {
+    sunk.push_back(k);
+    return core::Status::Ok();
+  });
+  ASSERT_TRUE(streamed.ok()) << streamed.status().ToString();
+  EXPECT_TRUE(streamed->keyframes.empty());
+  EXPECT_EQ(streamed->header.vertices.size(), 3u);
+  EXPECT_EQ(streamed->header.edges.size(), 2u);
+  ASSERT_EQ(sunk.size(), kept->keyframes.size());
+  for (size_t i = 0; i < sunk.size(); ++i) {
+    EXPECT_EQ(sunk[i].vertex_id, kept->keyframes[i].vertex_id);
+    EXPECT_EQ(sunk[i].color_png, kept->keyframes[i].color_png);
+    EXPECT_EQ(sunk[i].depth_png, kept->keyframes[i].depth_png);
+    EXPECT_EQ(sunk[i].cloud, kept->keyframes[i].cloud);
+  }
+  // The sink's error (a full disk) stops the import with its message.
+  auto full = Walk(0.0, false, &log, [](const core::Keyframe& k) {
+    return k.vertex_id < 1 ? core::Status::Ok() : core::InvalidArgument("out.partial: disk full");
+  });
+  EXPECT_EQ(full.status().message(), "out.partial: disk full");
 }
 
 TEST(GravityCheck, ImuAndCeilingCases) {
