@@ -8,14 +8,17 @@
 #include <fstream>
 
 #include "server/grpc_status.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::server {
 namespace {
 
 using ::testing::HasSubstr;
 
+// Writes `text` to NAME.yaml in this process's scratch folder (removed at exit).
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  auto path = std::filesystem::temp_directory_path() / (name + std::to_string(getpid()) + ".yaml");
+  static const std::filesystem::path dir = exomap::testing::ScratchDir("config");
+  auto path = dir / (name + ".yaml");
   std::ofstream(path) << text;
   return path.string();
 }
