@@ -63,27 +63,29 @@ PoseHypothesis ToHypothesis(const registration::RegistrationResult& r, const Map
   return h;
 }
 
-// True when the registrations in found[0, registered) fuse into an answer for this query
-// keyframe alone, and every candidate from `registered` on lies within same_place_radius of
-// that answer's base position (see LocalizeOptions::registrations_per_round).
-bool RestShowTheAnswersPlace(const std::vector<std::optional<PoseHypothesis>>& found,
-                             const std::vector<MapVertexKey>& places, size_t registered,
-                             const QueryKeyframe& query, const MapState& state,
-                             const LocalizeOptions& options) {
-  if (registered >= places.size()) return true;
+// The candidates of `pending` still worth registering: all of them while the registrations
+// so far (found) do not fuse into an answer for this query keyframe alone; once they do,
+// only those farther than same_place_radius from that answer's base position (see
+// LocalizeOptions::registrations_per_round).
+std::vector<size_t> StillToRegister(const std::vector<size_t>& pending,
+                                    const std::vector<std::optional<PoseHypothesis>>& found,
+                                    const std::vector<MapVertexKey>& places,
+                                    const QueryKeyframe& query, const MapState& state,
+                                    const LocalizeOptions& options) {
   std::vector<PoseHypothesis> so_far;
-  for (size_t i = 0; i < registered; ++i) {
-    if (found[i]) so_far.push_back(*found[i]);
+  for (const auto& h : found) {
+    if (h) so_far.push_back(*h);
   }
-  if (so_far.empty()) return false;
+  if (so_far.empty()) return pending;
   const FusedPose fused = FuseHypotheses(so_far, 1, options.fusion);
-  if (!fused.ok()) return false;
+  if (!fused.ok()) return pending;
   const Eigen::Vector3d here = (fused.T_map_odom * query.T_odom_base).translation();
-  for (size_t i = registered; i < places.size(); ++i) {
+  std::vector<size_t> elsewhere;
+  for (size_t i : pending) {
     const Eigen::Vector3d there = state.poses.at(places[i]).ToIsometry().translation();
-    if ((there - here).norm() > options.same_place_radius) return false;
+    if ((there - here).norm() > options.same_place_radius) elsewhere.push_back(i);
   }
-  return true;
+  return elsewhere;
 }
 
 }  // namespace
@@ -185,12 +187,16 @@ StatusOr<std::vector<PoseHypothesis>> HypothesesOf(const QueryKeyframe& query, i
     return Status::Ok();
   };
   const size_t round = static_cast<size_t>(std::max(1, options.registrations_per_round));
-  for (size_t begin = 0; begin < places->size(); begin += round) {
-    const size_t end = std::min(places->size(), begin + round);
-    *candidates += static_cast<int>(end - begin);
-    EXOMAP_RETURN_IF_ERROR(ParallelFor(end - begin, options.workers,
-                                       [&](size_t i) { return register_candidate(begin + i); }));
-    if (RestShowTheAnswersPlace(found, *places, end, query, state, options)) break;
+  std::vector<size_t> pending(places->size());
+  for (size_t i = 0; i < pending.size(); ++i) pending[i] = i;  // BoW score order
+  while (!pending.empty()) {
+    const std::vector<size_t> now(pending.begin(),
+                                  pending.begin() + std::min(round, pending.size()));
+    pending.erase(pending.begin(), pending.begin() + now.size());
+    *candidates += static_cast<int>(now.size());
+    EXOMAP_RETURN_IF_ERROR(ParallelFor(now.size(), options.workers,
+                                       [&](size_t i) { return register_candidate(now[i]); }));
+    pending = StillToRegister(pending, found, *places, query, state, options);
   }
   // A query whose SIFT failed fails, whether or not a candidate was registered.
   if (!sift_future.get().ok()) return sift_future.get().status();

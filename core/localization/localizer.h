@@ -60,13 +60,13 @@ struct LocalizeOptions {
   registration::SiftOptions sift = QuerySiftOptions();
   registration::RegistrationOptions registration;
   int top_k = 5;              // BoW candidates registered per query keyframe
-  // A keyframe's candidates are registered this many at a time, in BoW score order. After
-  // each round the rest are skipped when the registrations so far already fuse into an
-  // answer (FuseHypotheses on this keyframe alone) and every remaining candidate lies
-  // within same_place_radius of that answer: it shows the same place, so it could confirm
-  // the answer but not offer a rival one. Candidates elsewhere are always registered, so
-  // look-alike places are still weighed. Most of a query is SIFT matching, and on a
-  // well-covered map the first two candidates usually agree (docs/localization.md).
+  // A keyframe's candidates are registered this many at a time, in BoW score order. Once
+  // the registrations so far fuse into an answer (FuseHypotheses on this keyframe alone),
+  // the remaining candidates within same_place_radius of it are skipped: they show the
+  // same place, so they could confirm the answer but not offer a rival one. Candidates
+  // elsewhere are always registered, so look-alike places are still weighed. Most of a
+  // query is SIFT matching, and on a well-covered map the first two candidates usually
+  // agree (docs/localization.md).
   int registrations_per_round = 2;
   double same_place_radius = 3.0;  // metres between a candidate's map pose and the answer
   float min_bow_score = 0;    // candidates below are not registered

@@ -118,6 +118,7 @@ struct Tally {
   int within_global = 0;
   std::vector<double> ms, errors;
   std::map<std::string, int> failures;
+  std::map<int, int> registered;  // candidates registered per query -> queries
 
   void Print() const {
     std::printf("%-24s %5d queries  localized %5.1f %%  within 10cm/2deg %5.1f %% (global "
@@ -128,12 +129,16 @@ struct Tally {
                 100.0 * within_global / std::max(1, queries), wrong, Percentile(errors, 0.5),
                 Percentile(ms, 0.5), Percentile(ms, 0.99));
     for (const auto& [reason, n] : failures) std::printf("    not localized: %s %d\n", reason.c_str(), n);
+    std::printf("    candidates registered:");
+    for (const auto& [candidates, n] : registered) std::printf(" %d: %d,", candidates, n);
+    std::printf(" (candidates: queries)\n");
   }
 };
 
 void Score(const LocalizeAnswer& answer, const Query& q, const MapTruth& truth, bool inside,
            Tally* t) {
   ++t->queries;
+  ++t->registered[answer.result.candidates];
   if (!answer.localized()) {
     ++t->failures[exomap::core::localization::LocalizeFailureName(answer.result.failure)];
     return;
