@@ -67,6 +67,13 @@ calls:
 # 0 keeps every session active (the cost then grows with the number of walks). Default 3.
 active_sessions: 3
 
+# CPU priority of background work: merges, rollbacks and remerges, and the feature extraction
+# of uploads run this much nicer (Linux nice, 0-19) than the calls a controller waits for
+# (Localize, TrackSession, PlanPath), so that on a small machine a merge takes the cores only
+# when no query needs them. The price: under sustained query load merges take longer.
+# 0 runs them at the daemon's own priority. Default 10.
+background_nice: 10
+
 # Upper bound of the session octrees kept between merges (volumetric maps at their poses of
 # the head version), least recently used evicted first; a miss reads the session's stored
 # submap. A merge itself holds the octrees it folds (active_sessions + 2 sessions, some

@@ -8,6 +8,7 @@ add_library(exomap_server STATIC
   server.cc
   services.cc
   merge_job.cc
+  background_priority.cc
   feature_pool.cc
   idle_watchdog.cc
   memory_release.cc

@@ -168,6 +168,7 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "log_level") s = ReadScalar(v, key, &config->log_level);
     else if (key == "upload_limits") s = ReadLimits(v, &config->upload_limits);
     else if (key == "active_sessions") s = ReadScalar(v, key, &config->active_sessions);
+    else if (key == "background_nice") s = ReadScalar(v, key, &config->background_nice);
     else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
     else if (key == "workers") s = ReadScalar(v, key, &config->workers);
     else if (key == "benchmark_full_replay") s = ReadScalar(v, key, &config->benchmark_full_replay);
@@ -207,6 +208,10 @@ core::Status ValidateConfig(const ServerConfig& config) {
   if (config.map_cache_bytes < 0) return core::InvalidArgument("map_cache_bytes must be >= 0");
   if (config.workers < 0 || config.workers > 256) {
     return core::InvalidArgument("workers must be 0 (every core) to 256");
+  }
+  if (config.background_nice < 0 || config.background_nice > 19) {
+    return core::InvalidArgument("background_nice must be between 0 and 19 (0: merges run at the "
+                                 "daemon's own priority)");
   }
   if (config.active_sessions < 0) {
     return core::InvalidArgument("active_sessions must be >= 0 (0: every session stays active)");

@@ -43,6 +43,9 @@ struct ServerConfig {
   std::string log_level = "info";              // trace, debug, info, warn, error
   core::UploadLimits upload_limits;            // per-upload content limits
   int active_sessions = 3;                     // newest map-frame sessions a merge may move
+  // Nice value added to merges, administrative tasks and feature extraction of uploads, so
+  // that Localize, TrackSession and PlanPath get the cores first (0: same priority).
+  int background_nice = 10;
   int64_t map_cache_bytes = 64ll << 20;        // session octrees kept in memory
   bool benchmark_full_replay = false;          // benchmark baseline: re-fold everything
   int workers = 0;                             // keyframes processed at once; 0: every core

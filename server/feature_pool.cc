@@ -2,12 +2,19 @@
 
 #include <algorithm>
 
+#include "server/background_priority.h"
+
 namespace exomap::server {
 
-FeaturePool::FeaturePool(int threads, core::merge::FeatureOptions options)
+FeaturePool::FeaturePool(int threads, core::merge::FeatureOptions options, int nice)
     : options_(std::move(options)) {
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { Work(); });
+  for (int i = 0; i < threads; ++i) {
+    threads_.emplace_back([this, nice] {
+      RunThisThreadInTheBackground(nice);
+      Work();
+    });
+  }
 }
 
 FeaturePool::~FeaturePool() {

@@ -21,8 +21,9 @@ class FeaturePool {
  public:
   using Result = core::StatusOr<core::merge::KeyframeFeatureBlobs>;
 
-  // Starts `threads` threads (0: one per core) that extract with `options`.
-  FeaturePool(int threads, core::merge::FeatureOptions options);
+  // Starts `threads` threads (0: one per core) that extract with `options`, at `nice`
+  // below the process's priority (RunThisThreadInTheBackground).
+  FeaturePool(int threads, core::merge::FeatureOptions options, int nice = 0);
   // Drops work not yet started (its futures report broken_promise) and joins the threads.
   ~FeaturePool();
   FeaturePool(const FeaturePool&) = delete;

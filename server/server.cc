@@ -17,6 +17,7 @@
 #include "server/idle_watchdog.h"
 #include "server/map_view.h"
 #include "server/memory_release.h"
+#include "server/background_priority.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
 #include "server/services.h"
@@ -219,7 +220,9 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->ctx_.merge_job = merge_job;
   storage::SqliteStore* store_for_idle = server->store_.get();
   server->merge_queue_ = std::make_unique<MergeQueue>(
-      [merge_job](const std::string& id, ProgressBoard& board, const std::atomic<bool>& cancelled) {
+      [merge_job, nice = config.background_nice](const std::string& id, ProgressBoard& board,
+                                                 const std::atomic<bool>& cancelled) {
+        RunThisThreadInTheBackground(nice);  // and the merge's own threads, which inherit it
         merge_job->Run(id, board, cancelled);
       },
       // Idle between merges: the blob cache serves merges, and freed pages go back.
@@ -228,7 +231,8 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
         ReleaseFreedMemory();
       });
   server->ctx_.merges = server->merge_queue_.get();
-  server->feature_pool_ = std::make_unique<FeaturePool>(config.workers, merge_options.features);
+  server->feature_pool_ = std::make_unique<FeaturePool>(config.workers, merge_options.features,
+                                                         config.background_nice);
   server->ctx_.features = server->feature_pool_.get();
   EXOMAP_RETURN_IF_ERROR(server->RecoverInterruptedMerges());
   EXOMAP_RETURN_IF_ERROR(server->QueueUnmergedSessions());

@@ -72,6 +72,18 @@ TEST(ConfigTest, MapCostKeysAreReadAndChecked) {
   EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("workers"));
 }
 
+TEST(ConfigTest, BackgroundNiceIsReadAndKeptWithinLinuxNiceValues) {
+  ServerConfig config;
+  EXPECT_EQ(config.background_nice, 10);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("nice", "background_nice: 0\n"), &config).ok());
+  EXPECT_EQ(config.background_nice, 0);
+  EXPECT_TRUE(ValidateConfig(config).ok());
+  for (int bad : {-1, 20}) {
+    config.background_nice = bad;
+    EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("background_nice")) << bad;
+  }
+}
+
 TEST(ConfigTest, TyposAndBadValuesAreErrorsNamingTheKey) {
   ServerConfig config;
   EXPECT_THAT(LoadConfigFile(WriteTemp("typo", "lisen: x\n"), &config).message(),
