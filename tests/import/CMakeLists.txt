@@ -7,7 +7,7 @@ exomap_add_test(exomap_import_test
     topic_picking_test.cc
     mcap_bad_input_test.cc
   LIBS exomap_import yaml-cpp SQLite::SQLite3
-  DATA_TESTS *RosbagTestBags.* RosbagTalker.*)  # rosbag2's own test bags in ../shared/data
+  DATA_TESTS *RosbagTestBags.* RosbagTalker.*)  # rosbag2's own test bags in the real-data folder
 
 # The bag tests need node and `npm ci --prefix tests/import/fixtures` besides the real data;
 # they skip with a message otherwise.

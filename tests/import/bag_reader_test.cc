@@ -10,13 +10,14 @@
 #include <map>
 
 #include "import/cdr_reader.h"
+#include "tests/missing_data.h"
 
 namespace exomap::import {
 namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kBags = fs::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data" / "rosbag2";
+const fs::path kBags = exomap::testing::RealData() / "rosbag2";
 
 struct Expected {
   std::string type, format;

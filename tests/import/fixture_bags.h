@@ -5,12 +5,12 @@
 #include <filesystem>
 #include <string>
 
+#include "tests/missing_data.h"
+
 namespace exomap::import::testing {
 
-// The real-data folder beside the checkout.
-inline std::filesystem::path RealData() {
-  return std::filesystem::path(EXOMAP_SOURCE_DIR) / ".." / "shared" / "data";
-}
+// The real-data folder (EXOMAP_DATA_DIR).
+using exomap::testing::RealData;
 
 // Returns the folder holding the generated bags, or "" with *why set when they cannot be
 // made (no real data, no node, no node_modules: run `npm ci --prefix tests/import/fixtures`).

@@ -13,6 +13,7 @@
 #include "import/labels.h"
 #include "import/optical_mount.h"
 #include "import/tf_buffer.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::import {
 namespace {
@@ -192,7 +193,7 @@ TEST(StepInformation, FromCovarianceGrowthElseTheDefault) {
 }
 
 TEST(Labels, RangesAndErrorsWithLines) {
-  const std::string path = ::testing::TempDir() + "/labels_" + std::to_string(::getpid()) + ".csv";
+  const std::string path = (exomap::testing::ScratchDir("labels") / "labels.csv").string();
   std::ofstream(path) << "start,end,label\n# hall first\n10,20,hall\n20.5,30,office\n";
   auto ranges = ReadLabelRanges(path);
   ASSERT_TRUE(ranges.ok()) << ranges.status().ToString();

@@ -9,6 +9,7 @@
 
 #include "import/ros_messages.h"
 #include "tests/import/mcap_writer.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::import {
 namespace {
@@ -29,8 +30,8 @@ fs::path BagWith(const std::vector<std::pair<std::string, std::string>>& topics,
   }
   w.DataEnd();
   w.Footer();
-  const fs::path file = fs::temp_directory_path() /
-                        ("exomap_pick_" + std::to_string(::getpid()) + "_" + name + ".mcap");
+  static const fs::path dir = exomap::testing::ScratchDir("topic_picking");
+  const fs::path file = dir / (name + ".mcap");
   std::ofstream(file, std::ios::binary) << w.bytes();
   return file;
 }
