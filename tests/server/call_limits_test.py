@@ -222,9 +222,17 @@ class CallLimitsTest(unittest.TestCase):
                                                "upload_idle_timeout_seconds": 600})
         with grpc.insecure_channel(daemon.address) as channel:
             held = [self.hold_upload(channel, str(uuid.uuid4())) for _ in range(2)]
-            # The held uploads take their slots when their calls reach the daemon; until then
-            # an extra upload is let in (and, being whole, stored).
-            code, details = self.until(lambda: self.upload(channel, str(uuid.uuid4())),
+
+            def extra_upload():
+                # The held uploads take their slots when their calls reach the daemon; until
+                # then an extra upload is let in (and, being whole, stored), and a held one
+                # that arrives while it runs is refused: open that one again.
+                for i, (future, _) in enumerate(held):
+                    if future.done():
+                        held[i] = self.hold_upload(channel, str(uuid.uuid4()))
+                return self.upload(channel, str(uuid.uuid4()))
+
+            code, details = self.until(extra_upload,
                                        lambda r: r[0] == grpc.StatusCode.RESOURCE_EXHAUSTED)
             self.assertEqual(code, grpc.StatusCode.RESOURCE_EXHAUSTED, details)
             self.assertIn("too many uploads at once: all 2 are in use", details)
