@@ -17,8 +17,8 @@
 #include "storage/migrations.h"
 #include "storage/prepared_keyframe.h"
 #include "storage/session_rows.h"
-#include "storage/submap_rows.h"
 #include "storage/sqlite_db.h"
+#include "storage/submap_rows.h"
 #include "storage/version_blob_rows.h"
 #include "storage/version_history.h"
 
@@ -137,8 +137,8 @@ class SqliteStoreImpl : public SqliteStore {
 
   // In a write transaction: the stored result when session `id` is stored with
   // `content_digest` already, none when it is not stored, kAlreadyExists for other content.
-  StatusOr<std::optional<core::PutSessionResult>> StoredAlready(
-      const std::string& id, const std::string& content_digest) {
+  StatusOr<std::optional<core::PutSessionResult>> StoredAlready(const std::string& id,
+                                                                const std::string& content_digest) {
     StatusOr<core::SessionSummary> existing = ReadSummary(&writer_, id);
     if (existing.ok()) {
       if (existing->content_digest != content_digest) {
@@ -155,6 +155,11 @@ class SqliteStoreImpl : public SqliteStore {
 
   StatusOr<core::PutSessionResult> PutSession(const core::Session& session,
                                               const std::string& content_digest) override;
+  // The one transaction of both puts: unless the same content is stored already, inserts
+  // the session's rows, then lets insert_blobs add its blobs and return their stored bytes.
+  StatusOr<core::PutSessionResult> PutSessionRows(
+      const core::SessionHeader& header, int64_t keyframe_count, const std::string& content_digest,
+      const std::function<StatusOr<int64_t>(Db* writer)>& insert_blobs);
   StatusOr<core::PutSessionResult> PutSessionFrom(const core::SessionHeader& header,
                                                   int64_t keyframe_count,
                                                   const std::string& content_digest,
@@ -249,38 +254,9 @@ class SqliteStoreImpl : public SqliteStore {
   std::atomic<int64_t> cache_hits_{0};
 };
 
-StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSession(const core::Session& session,
-                                                             const std::string& content_digest) {
-  const std::string& id = session.header.id;
-  if (id.empty()) return core::InvalidArgument("the session has no id");
-  if (content_digest.empty()) return core::InvalidArgument("the content digest is empty");
-  // Checksums and compression run before taking the write lock, so that concurrent uploads
-  // hold it only for the inserts.
-  std::vector<EncodedBlob> blobs;
-  int64_t blob_bytes = 0;
-  for (const core::Keyframe& k : session.keyframes) {
-    EXOMAP_RETURN_IF_ERROR(EncodeKeyframe(k, &blobs, &blob_bytes));
-  }
-
-  std::lock_guard<std::mutex> lock(write_mutex_);
-  Transaction txn(&writer_);
-  EXOMAP_RETURN_IF_ERROR(txn.status());
-  StatusOr<std::optional<core::PutSessionResult>> existing = StoredAlready(id, content_digest);
-  if (!existing.ok()) return existing.status();
-  if (*existing) return std::move(**existing);
-
-  core::PutSessionResult result;
-  EXOMAP_RETURN_IF_ERROR(
-      InsertSessionRows(&writer_, session.header, static_cast<int64_t>(session.keyframes.size()),
-                        content_digest, NowMs(), blob_bytes, &result.summary));
-  for (const EncodedBlob& blob : blobs) EXOMAP_RETURN_IF_ERROR(InsertBlob(&writer_, id, blob));
-  EXOMAP_RETURN_IF_ERROR(txn.Commit());
-  return result;
-}
-
-StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionFrom(
+StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionRows(
     const core::SessionHeader& header, int64_t keyframe_count, const std::string& content_digest,
-    const PreparedSource& next) {
+    const std::function<StatusOr<int64_t>(Db* writer)>& insert_blobs) {
   const std::string& id = header.id;
   if (id.empty()) return core::InvalidArgument("the session has no id");
   if (content_digest.empty()) return core::InvalidArgument("the content digest is empty");
@@ -292,28 +268,58 @@ StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionFrom(
   if (*existing) return std::move(**existing);
 
   core::PutSessionResult result;
-  EXOMAP_RETURN_IF_ERROR(
-      InsertSessionRows(&writer_, header, keyframe_count, content_digest, NowMs(), 0,
-                        &result.summary));
-  int64_t blob_bytes = 0;
-  for (int64_t i = 0; i < keyframe_count; ++i) {
-    StatusOr<std::optional<std::string>> prepared = next();
-    if (!prepared.ok()) return prepared.status();
-    if (!*prepared) return core::Internal("the upload yielded fewer keyframes than it counted");
-    StatusOr<std::vector<EncodedBlob>> blobs = ParsePreparedKeyframe(**prepared);
-    if (!blobs.ok()) return blobs.status();
-    for (const EncodedBlob& blob : *blobs) {
-      blob_bytes += static_cast<int64_t>(blob.stored().size());
-      EXOMAP_RETURN_IF_ERROR(InsertBlob(&writer_, id, blob));
-    }
-  }
-  StatusOr<std::optional<std::string>> extra = next();
-  if (!extra.ok()) return extra.status();
-  if (*extra) return core::Internal("the upload yielded more keyframes than it counted");
-  EXOMAP_RETURN_IF_ERROR(AddBlobBytes(&writer_, id, blob_bytes));
-  result.summary.blob_bytes = blob_bytes;
+  EXOMAP_RETURN_IF_ERROR(InsertSessionRows(&writer_, header, keyframe_count, content_digest,
+                                           NowMs(), 0, &result.summary));
+  StatusOr<int64_t> blob_bytes = insert_blobs(&writer_);
+  if (!blob_bytes.ok()) return blob_bytes.status();
+  EXOMAP_RETURN_IF_ERROR(AddBlobBytes(&writer_, id, *blob_bytes));
+  result.summary.blob_bytes = *blob_bytes;
   EXOMAP_RETURN_IF_ERROR(txn.Commit());
   return result;
+}
+
+StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSession(const core::Session& session,
+                                                             const std::string& content_digest) {
+  // Checksums and compression run before taking the write lock, so that concurrent uploads
+  // hold it only for the inserts.
+  std::vector<EncodedBlob> blobs;
+  int64_t blob_bytes = 0;
+  for (const core::Keyframe& k : session.keyframes) {
+    EXOMAP_RETURN_IF_ERROR(EncodeKeyframe(k, &blobs, &blob_bytes));
+  }
+  return PutSessionRows(session.header, static_cast<int64_t>(session.keyframes.size()),
+                        content_digest, [&](Db* writer) -> StatusOr<int64_t> {
+                          for (const EncodedBlob& blob : blobs) {
+                            EXOMAP_RETURN_IF_ERROR(InsertBlob(writer, session.header.id, blob));
+                          }
+                          return blob_bytes;
+                        });
+}
+
+StatusOr<core::PutSessionResult> SqliteStoreImpl::PutSessionFrom(const core::SessionHeader& header,
+                                                                 int64_t keyframe_count,
+                                                                 const std::string& content_digest,
+                                                                 const PreparedSource& next) {
+  return PutSessionRows(
+      header, keyframe_count, content_digest, [&](Db* writer) -> StatusOr<int64_t> {
+        int64_t blob_bytes = 0;
+        for (int64_t i = 0; i < keyframe_count; ++i) {
+          StatusOr<std::optional<std::string>> prepared = next();
+          if (!prepared.ok()) return prepared.status();
+          if (!*prepared)
+            return core::Internal("the upload yielded fewer keyframes than it counted");
+          StatusOr<std::vector<EncodedBlob>> blobs = ParsePreparedKeyframe(**prepared);
+          if (!blobs.ok()) return blobs.status();
+          for (const EncodedBlob& blob : *blobs) {
+            blob_bytes += static_cast<int64_t>(blob.stored().size());
+            EXOMAP_RETURN_IF_ERROR(InsertBlob(writer, header.id, blob));
+          }
+        }
+        StatusOr<std::optional<std::string>> extra = next();
+        if (!extra.ok()) return extra.status();
+        if (*extra) return core::Internal("the upload yielded more keyframes than it counted");
+        return blob_bytes;
+      });
 }
 
 StatusOr<core::SessionPage> SqliteStoreImpl::ListSessions(int page_size,
