@@ -52,24 +52,36 @@ core::Status Damaged() {
 
 }  // namespace
 
-core::StatusOr<std::string> PrepareKeyframe(const core::Keyframe& k) {
-  const std::string cloud = core::EncodeCloudBlob(k.cloud);
+core::Status EncodeKeyframe(const core::Keyframe& k, std::vector<EncodedBlob>* blobs,
+                            int64_t* blob_bytes) {
+  const std::string cloud = core::EncodeCloudBlob(k.cloud);  // compressed copy kept, not this
   const std::pair<core::BlobKind, std::string_view> parts[] = {
       {core::BlobKind::kColor, k.color_png},
       {core::BlobKind::kDepth, k.depth_png},
       {core::BlobKind::kRight, k.right_png},
       {core::BlobKind::kCloud, cloud}};
-  std::string out;
   for (const auto& [kind, bytes] : parts) {
     if (bytes.empty()) continue;
     core::StatusOr<EncodedBlob> blob = EncodeBlob(k.vertex_id, kind, bytes);
     if (!blob.ok()) return blob.status();
-    out.push_back(static_cast<char>(kind));
-    out.push_back(blob->compressed ? 1 : 0);
-    PutU64(static_cast<uint64_t>(blob->vertex_id), &out);
-    PutU64(static_cast<uint64_t>(blob->size), &out);
-    PutBytes(blob->checksum, &out);
-    PutBytes(blob->stored(), &out);
+    *blob_bytes += static_cast<int64_t>(blob->stored().size());
+    blobs->push_back(std::move(blob).value());
+  }
+  return core::Status::Ok();
+}
+
+core::StatusOr<std::string> PrepareKeyframe(const core::Keyframe& k) {
+  std::vector<EncodedBlob> blobs;
+  int64_t blob_bytes = 0;
+  EXOMAP_RETURN_IF_ERROR(EncodeKeyframe(k, &blobs, &blob_bytes));
+  std::string out;
+  for (const EncodedBlob& blob : blobs) {
+    out.push_back(static_cast<char>(blob.kind));
+    out.push_back(blob.compressed ? 1 : 0);
+    PutU64(static_cast<uint64_t>(blob.vertex_id), &out);
+    PutU64(static_cast<uint64_t>(blob.size), &out);
+    PutBytes(blob.checksum, &out);
+    PutBytes(blob.stored(), &out);
   }
   return out;
 }

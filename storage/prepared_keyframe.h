@@ -12,7 +12,13 @@
 
 namespace exomap::storage {
 
-// The blobs of `keyframe` (colour, depth, right, cloud; absent parts none) in one string.
+// Appends the blobs of keyframe `k` (colour, depth, right, cloud; absent parts store none)
+// to `blobs` and their stored size to `blob_bytes`. The image blobs point into `k`, which
+// must outlive them; the cloud's is compressed and owned.
+core::Status EncodeKeyframe(const core::Keyframe& k, std::vector<EncodedBlob>* blobs,
+                            int64_t* blob_bytes);
+
+// The blobs of `keyframe` (EncodeKeyframe) in one string.
 core::StatusOr<std::string> PrepareKeyframe(const core::Keyframe& keyframe);
 
 // The blobs PrepareKeyframe made, owning their bytes; kDataLoss when `prepared` is not

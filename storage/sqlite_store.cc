@@ -106,26 +106,6 @@ Status Configure(Db* db, bool writer, bool in_memory) {
   return db->Exec("PRAGMA synchronous = FULL");
 }
 
-// Appends the blobs of keyframe `k` (colour, depth, right, cloud; absent parts store none)
-// to `blobs` and their stored size to `blob_bytes`. The image blobs point into `k`, which
-// must outlive them; the cloud's is compressed and owned.
-Status EncodeKeyframe(const core::Keyframe& k, std::vector<EncodedBlob>* blobs,
-                      int64_t* blob_bytes) {
-  const std::string cloud = core::EncodeCloudBlob(k.cloud);  // compressed copy kept, not this
-  const std::pair<BlobKind, std::string_view> parts[] = {{BlobKind::kColor, k.color_png},
-                                                         {BlobKind::kDepth, k.depth_png},
-                                                         {BlobKind::kRight, k.right_png},
-                                                         {BlobKind::kCloud, cloud}};
-  for (const auto& [kind, bytes] : parts) {
-    if (bytes.empty()) continue;
-    StatusOr<EncodedBlob> blob = EncodeBlob(k.vertex_id, kind, bytes);
-    if (!blob.ok()) return blob.status();
-    *blob_bytes += static_cast<int64_t>(blob->stored().size());
-    blobs->push_back(std::move(blob).value());
-  }
-  return Status::Ok();
-}
-
 class SqliteStoreImpl : public SqliteStore {
  public:
   SqliteStoreImpl(Db writer, int schema_version, const StoreOptions& options)
