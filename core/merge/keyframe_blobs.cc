@@ -6,6 +6,7 @@
 #include "core/registration/stereo_depth.h"
 
 namespace exomap::core::merge {
+
 namespace {
 
 std::string VertexName(const std::string& session_id, int64_t vertex_id) {
@@ -59,6 +60,33 @@ StatusOr<bool> LoadRegistrationKeyframe(SessionStore& store, const std::string& 
   out->depth = std::move(*depth);
   out->camera = registration::PinholeCamera::FromCalibration(camera);
   return true;
+}
+
+StatusOr<std::vector<PendingKeyframe>> LoadBowVectors(SessionStore& store,
+                                                      const SessionHeader& header,
+                                                      int* without_bow) {
+  std::vector<PendingKeyframe> out;
+  for (const Vertex& v : header.vertices) {
+    auto blob = store.GetBlob(header.id, v.id, BlobKind::kBowVector);
+    if (!blob.ok() && blob.status().code() == StatusCode::kNotFound) {
+      auto color = store.GetBlob(header.id, v.id, BlobKind::kColor);
+      if (color.ok()) {
+        return FailedPrecondition("session " + header.id + " vertex " + std::to_string(v.id) +
+                                  " has an image but no BoW vector: compute its features first");
+      }
+      if (color.status().code() != StatusCode::kNotFound) return color.status();
+      if (without_bow) ++*without_bow;
+      continue;
+    }
+    if (!blob.ok()) return blob.status();
+    auto bow = recognition::DeserializeBowVector(**blob);
+    if (!bow.ok()) {
+      return Status(bow.status().code(), "session " + header.id + " vertex " +
+                                             std::to_string(v.id) + ": " + bow.status().message());
+    }
+    out.push_back({v.id, v.timestamp, std::move(*bow)});
+  }
+  return out;
 }
 
 }  // namespace exomap::core::merge

@@ -17,35 +17,6 @@ double SecondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// Loads the stored BoW vectors of a session's vertices (vertices without one are skipped
-// and counted; NotFound is an error only when the keyframe has a colour image).
-StatusOr<std::vector<PendingKeyframe>> LoadBowVectors(SessionStore& store,
-                                                      const SessionHeader& header,
-                                                      int* without_bow) {
-  std::vector<PendingKeyframe> out;
-  for (const Vertex& v : header.vertices) {
-    auto blob = store.GetBlob(header.id, v.id, BlobKind::kBowVector);
-    if (!blob.ok() && blob.status().code() == StatusCode::kNotFound) {
-      auto color = store.GetBlob(header.id, v.id, BlobKind::kColor);
-      if (color.ok()) {
-        return FailedPrecondition("session " + header.id + " vertex " + std::to_string(v.id) +
-                                  " has an image but no BoW vector: compute its features first");
-      }
-      if (color.status().code() != StatusCode::kNotFound) return color.status();
-      if (without_bow) ++*without_bow;
-      continue;
-    }
-    if (!blob.ok()) return blob.status();
-    auto bow = recognition::DeserializeBowVector(**blob);
-    if (!bow.ok()) {
-      return Status(bow.status().code(), "session " + header.id + " vertex " +
-                                             std::to_string(v.id) + ": " + bow.status().message());
-    }
-    out.push_back({v.id, v.timestamp, std::move(*bow)});
-  }
-  return out;
-}
-
 std::string DisconnectedReason(const MergeDiagnostics& d, size_t merged_sessions) {
   return "no keyframe registered against the " + std::to_string(merged_sessions) +
          " merged session(s): " + std::to_string(d.keyframes) + " keyframes, " +

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/status.h"
+#include "core/merge/keyframe_blobs.h"
 #include "core/merge/keyframe_features.h"
 #include "core/merge/map_state.h"
 #include "core/pose_graph/multi_session.h"
@@ -149,13 +150,6 @@ struct MergeDiagnostics {
   MergeTimings seconds;
 };
 
-// A keyframe's BoW vector waiting to be indexed by Commit.
-struct PendingKeyframe {
-  int64_t vertex_id = 0;
-  double timestamp = 0;
-  recognition::BowVector bow;
-};
-
 // The outcome of Merge. When not accepted, `state` is the previous state unchanged.
 struct MergeResult {
   std::string session_id;
@@ -167,7 +161,7 @@ struct MergeResult {
   std::string session_reason;                // why disconnected or rejected
   std::vector<std::string> linked_sessions;  // formerly disconnected sessions now linked
   MergeDiagnostics diagnostics;
-  std::vector<PendingKeyframe> pending;  // the session's keyframes for Commit
+  std::vector<PendingKeyframe> pending;  // the session's keyframes for Commit (BoW vectors)
 };
 
 // One place-recognition candidate in a merged session.
