@@ -176,18 +176,10 @@ core::StatusOr<std::vector<Eigen::Vector3f>> ReadMapPoints(const std::filesystem
   if (ext != ".ot" && ext != ".bt") return ReadPoints(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) return core::NotFound("cannot open " + path.string());
-  std::unique_ptr<octomap::OcTree> tree;
-  if (ext == ".bt") {
-    tree = std::make_unique<octomap::OcTree>(0.05);
-    if (!tree->readBinary(in)) return core::InvalidArgument(path.string() + " is not a .bt octree");
-  } else {
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    auto parsed = core::change::DeserializeOctree(bytes);
-    if (!parsed.ok())
-      return core::InvalidArgument(path.string() + ": " + parsed.status().message());
-    tree = std::move(parsed).value();
-  }
-  return core::change::OccupiedVoxelCenters(*tree);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto tree = core::change::DeserializeOctree(bytes);
+  if (!tree.ok()) return core::InvalidArgument(path.string() + ": " + tree.status().message());
+  return core::change::OccupiedVoxelCenters(**tree);
 }
 
 // The map points classified as unchanged, from dir/before.ply and dir/after.ply (written by

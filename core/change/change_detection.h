@@ -137,7 +137,8 @@ std::vector<std::string> SessionsMoved(const MapState& before, const MapState& a
 
 // The full .ot bytes of a tree (keeps log-odds, so the lifelong map can keep being updated).
 std::string SerializeOctree(const octomap::OcTree& tree);
-// Parses SerializeOctree's bytes; InvalidArgument when they are not an OcTree.
+// Parses SerializeOctree's bytes, or ExportBinaryOctree's (a .bt file), without printing
+// anything; InvalidArgument when they are not an OcTree.
 StatusOr<std::unique_ptr<octomap::OcTree>> DeserializeOctree(std::string_view bytes);
 // The compact .bt bytes (occupied/free only) for export; the same tree gives the same bytes.
 std::string ExportBinaryOctree(const octomap::OcTree& tree);

@@ -60,27 +60,96 @@ StatusOr<std::unique_ptr<octomap::OcTree>> BuildSessionOctree(const std::vector<
   return tree;
 }
 
+namespace {
+
+// The first lines of OctoMap's two file formats: `.ot` (full log-odds, AbstractOcTree::write)
+// and `.bt` (occupied/free only, writeBinaryConst).
+constexpr std::string_view kFullHeader = "# Octomap OcTree file";
+constexpr std::string_view kBinaryHeader = "# Octomap OcTree binary file";
+
+// The header liboctomap's writeBinaryConst writes before a tree's data (which it follows
+// with a " done." line on stderr).
+void WriteBinaryOctreeHeader(const octomap::OcTree& tree, std::ostream& out) {
+  out << kBinaryHeader << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
+      << tree.getResolution() << "\ndata\n";
+}
+
+struct OctreeHeader {
+  bool binary = false;  // .bt, else .ot
+  std::string id;
+  size_t size = 0;
+  double resolution = 0;
+};
+
+// Reads an OctoMap header up to and including its "data" line, as AbstractOcTree::read and
+// readBinary do, but returns what is wrong instead of printing it: liboctomap's own readers
+// write "Reading octree type ..." and "Done (N nodes)" to stderr on every call (its Debian
+// build keeps the debug output), which filled exomapd's log on every GetChanges.
+StatusOr<OctreeHeader> ReadOctreeHeader(std::istream& in) {
+  OctreeHeader header;
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind(kBinaryHeader, 0) == 0) {
+    header.binary = true;
+  } else if (line.rfind(kFullHeader, 0) != 0) {
+    return InvalidArgument("octree bytes are not an OctoMap .ot or .bt stream");
+  }
+  std::string token;
+  while (in >> token) {
+    if (token == "data") {
+      std::getline(in, line);  // the rest of the "data" line
+      if (header.id.empty() || !(header.resolution > 0)) break;
+      return header;
+    }
+    if (token == "id") {
+      in >> header.id;
+    } else if (token == "size") {
+      in >> header.size;
+    } else if (token == "res") {
+      in >> header.resolution;
+    } else {
+      std::getline(in, line);  // a comment or a keyword OctoMap would skip too
+    }
+  }
+  return InvalidArgument("octree header lacks id, a positive res or its data line");
+}
+
+}  // namespace
+
 std::string SerializeOctree(const octomap::OcTree& tree) {
   std::ostringstream out;
-  tree.write(out);
+  tree.write(out);  // prints nothing, unlike liboctomap's readers and writeBinaryConst
   return out.str();
 }
 
 StatusOr<std::unique_ptr<octomap::OcTree>> DeserializeOctree(std::string_view bytes) {
   std::istringstream in{std::string(bytes)};
-  std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(in));
-  if (!abstract) return InvalidArgument("octree bytes are not an OctoMap .ot stream");
-  auto* tree = dynamic_cast<octomap::OcTree*>(abstract.get());
-  if (!tree)
-    return InvalidArgument("octree bytes hold a " + abstract->getTreeType() +
-                           ", expected an OcTree");
-  abstract.release();
-  return std::unique_ptr<octomap::OcTree>(tree);
+  StatusOr<OctreeHeader> header = ReadOctreeHeader(in);
+  if (!header.ok()) return header.status();
+  if (header->id != "OcTree") {
+    return InvalidArgument("octree bytes hold a " + header->id + ", expected an OcTree");
+  }
+  auto tree = std::make_unique<octomap::OcTree>(header->resolution);
+  if (header->size > 0 && !in.good()) return InvalidArgument("octree bytes end before the data");
+  if (header->size > 0) {
+    if (header->binary) {
+      tree->readBinaryData(in);
+    } else {
+      tree->readData(in);
+    }
+  }
+  if (in.bad() || (header->size > 0 && in.fail()) || tree->size() != header->size) {
+    return InvalidArgument("octree bytes end early or hold " + std::to_string(tree->size()) +
+                           " nodes where the header says " + std::to_string(header->size));
+  }
+  return tree;
 }
 
 std::string ExportBinaryOctree(const octomap::OcTree& tree) {
   std::ostringstream out;
-  tree.writeBinaryConst(out);
+  WriteBinaryOctreeHeader(tree, out);
+  tree.writeBinaryData(out);
   return out.str();
 }
 

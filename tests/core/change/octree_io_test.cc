@@ -44,6 +44,37 @@ TEST(OctreeIoTest, BinaryExportIsDeterministicAndLeavesTheTreeAlone) {
   EXPECT_EQ(first, ExportBinaryOctree(**copy));
 }
 
+// liboctomap's own readers and writeBinaryConst print "Reading octree type OcTree",
+// "Done (N nodes)" and " done." on stderr, which landed in exomapd's log on every GetChanges.
+TEST(OctreeIoTest, ReadingAndWritingPrintNothingAndABtReadsBackAsTheSameMap) {
+  auto tree = SmallTree();
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const std::string bt = ExportBinaryOctree(*tree);
+  auto from_ot = DeserializeOctree(SerializeOctree(*tree));
+  auto from_bt = DeserializeOctree(bt);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(out + err, "");
+  ASSERT_TRUE(from_ot.ok()) << from_ot.status().ToString();
+  ASSERT_TRUE(from_bt.ok()) << from_bt.status().ToString();
+  EXPECT_EQ(OccupiedVoxelCenters(**from_bt), OccupiedVoxelCenters(*tree));
+  EXPECT_EQ(ExportBinaryOctree(**from_bt), bt);
+}
+
+TEST(OctreeIoTest, TruncatedOrForeignOctreeBytesAreRefusedSilently) {
+  const std::string ot = SerializeOctree(*SmallTree());
+  ::testing::internal::CaptureStderr();
+  EXPECT_FALSE(DeserializeOctree(ot.substr(0, ot.size() / 2)).ok());
+  EXPECT_FALSE(DeserializeOctree(ot.substr(0, ot.find("data"))).ok());
+  std::string color = ot;
+  color.replace(color.find("id OcTree"), 9, "id ColorOcTree");
+  auto foreign = DeserializeOctree(color);
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  ASSERT_FALSE(foreign.ok());
+  EXPECT_EQ(foreign.status().message(), "octree bytes hold a ColorOcTree, expected an OcTree");
+}
+
 TEST(OctreeIoTest, OccupiedCentersExpandPrunedLeaves) {
   octomap::OcTree tree(0.05);
   for (int x = 0; x < 2; ++x)
