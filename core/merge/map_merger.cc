@@ -94,6 +94,9 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   std::string why;
   if (!options.pose_graph.IsValid(&why)) return InvalidArgument("pose-graph options: " + why);
   if (!options.registration.IsValid(&why)) return InvalidArgument("registration options: " + why);
+  if (options.gauge != PartGauge::kWholeSession && options.gauge != PartGauge::kFirstVertex) {
+    return InvalidArgument("gauge must be kWholeSession or kFirstVertex");
+  }
 
   MergeResult result;
   result.session_id = session_id;
@@ -190,6 +193,11 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   next.inter_session_edges = previous.inter_session_edges;
   next.inter_session_edges.insert(next.inter_session_edges.end(), edges->begin(), edges->end());
   for (int s : graph->disconnected) next.disconnected.insert(next.sessions[s]);
+  const MapFrameShift shift = MeasureMapFrameShift(previous, next);
+  d.anchor_shift_m = shift.anchor_m;
+  d.anchor_shift_rad = shift.anchor_rad;
+  d.map_frame_shift_m = shift.rigid_m;
+  d.map_frame_shift_rad = shift.rigid_rad;
   for (const std::string& id : previous.disconnected) {
     if (!next.disconnected.count(id)) result.linked_sessions.push_back(id);
   }

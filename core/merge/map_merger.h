@@ -96,14 +96,25 @@ struct MergeOptions {
   int enough_inliers = 60;
   float min_bow_score = 0;  // candidates scoring below are not registered
   registration::RegistrationOptions registration;
-  // Registration covariances are over-confident (depth treated as exact): the covariance is
-  // multiplied by covariance_scale, then its diagonal raised to these floors.
-  double covariance_scale = 25.0;
-  double min_translation_sigma = 0.02;  // metres
-  double min_rotation_sigma = 0.0087;   // radians (0.5 degrees)
+  // An edge's covariance is the registration's (calibrated there: RegistrationOptions::
+  // pixel_variance_scale) times covariance_scale, its diagonal then raised to these floors,
+  // so that no edge claims to know more than 2 mm / 0.03 degrees. Before the calibration the
+  // merge used 25 and 0.02 m / 0.0087 rad on the uncalibrated covariance (pixel_variance_scale
+  // 1, min_pixel_stddev 0), which was under-confident by 10-60x on simulated pairs
+  // (docs/benchmarks.md, "Registration covariance").
+  double covariance_scale = 1.0;
+  double min_translation_sigma = 0.002;  // metres
+  double min_rotation_sigma = 0.0005;    // radians (0.03 degrees)
   IntraSessionLoopOptions loops;
   EdgeConsistencyOptions consistency;  // applies to registered edges, not extra_edges
   PoseGraphOptions pose_graph;
+  // What holds the map frame: only the first session's first vertex, so that later
+  // sessions' loop closures correct the first walk too while the map frame stays where the
+  // walk began (MergeDiagnostics::anchor_shift_m is 0), or the first session whole (its drift
+  // is never corrected and later sessions are bent to it; planning demo ATE 0.049 m against
+  // 0.037 m, docs/benchmarks.md). Disconnected parts are held the same way by their own
+  // first session.
+  PartGauge gauge = PartGauge::kFirstVertex;
   DisplacementLimits displacement;  // how far earlier sessions may move in one merge
   // Only the newest `active_sessions` sessions of the map frame (and parts not yet linked to
   // it) move in a merge's optimisation; older ones are held where they are, as RTAB-Map's
@@ -147,6 +158,11 @@ struct MergeDiagnostics {
   std::map<std::string, int> loop_registration_failures;  // by RegistrationFailureName
   bool optimised = false;
   PoseGraphResult pose_graph;
+  // How far this merge moved the map frame under a controller holding poses in it
+  // (MeasureMapFrameShift): the anchor (the first session's first vertex), and the best
+  // rigid motion of the first session's vertices, taken at the anchor. 0 on a first merge.
+  double anchor_shift_m = 0, anchor_shift_rad = 0;
+  double map_frame_shift_m = 0, map_frame_shift_rad = 0;
   MergeTimings seconds;
 };
 

@@ -1,6 +1,8 @@
 #include "core/merge/merge_graph.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <optional>
 
@@ -172,12 +174,7 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
 
   auto connectivity = FindConnectedSessions(n, SessionLinks(links), 0);
   if (!connectivity.ok()) return connectivity.status();
-  // Each part's first session is held whole. Fixing only its first vertex (so that later
-  // walks correct the first walk's drift too) helped alone (planning demo ATE 0.048 ->
-  // 0.037 m, ten exo walks 0.160 -> 0.149 m) but together with registration stopping at
-  // enough_inliers it bent the demo's first walk (0.106 m): kept whole until the edges'
-  // covariances are calibrated.
-  EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, /*whole_session=*/true, &graph));
+  EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, options.gauge, &graph));
   EXOMAP_RETURN_IF_ERROR(HoldOldSessions(sessions, previous, options.active_sessions, &graph));
 
   GraphOutcome outcome;
@@ -284,6 +281,41 @@ StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     }
   }
   return kept;
+}
+
+MapFrameShift MeasureMapFrameShift(const MapState& before, const MapState& after) {
+  MapFrameShift shift;
+  if (before.sessions.empty()) return shift;
+  const std::string& first = before.sessions.front();
+  const auto anchor = before.poses.lower_bound({first, INT64_MIN});
+  if (anchor == before.poses.end() || anchor->first.first != first) return shift;
+  const auto moved = after.poses.find(anchor->first);
+  if (moved == after.poses.end()) return shift;
+  shift.anchor_m = (moved->second.translation - anchor->second.translation).norm();
+  shift.anchor_rad = moved->second.rotation.angularDistance(anchor->second.rotation);
+
+  std::vector<Eigen::Vector3d> from, to;
+  for (auto it = anchor; it != before.poses.end() && it->first.first == first; ++it) {
+    const auto& [key, pose] = *it;
+    const auto now = after.poses.find(key);
+    if (now == after.poses.end()) continue;
+    from.push_back(pose.translation);
+    to.push_back(now->second.translation);
+  }
+  if (from.size() < 3) return shift;
+  Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
+  for (size_t i = 0; i < from.size(); ++i) {
+    a.col(i) = from[i];
+    b.col(i) = to[i];
+  }
+  const Eigen::Matrix4d fit = Eigen::umeyama(a, b, /*with_scaling=*/false);
+  if (!fit.allFinite()) return shift;
+  Iso rigid = Iso::Identity();
+  rigid.matrix() = fit;
+  const Eigen::Vector3d p = anchor->second.translation;
+  shift.rigid_m = (rigid * p - p).norm();
+  shift.rigid_rad = Eigen::AngleAxisd(rigid.rotation()).angle();
+  return shift;
 }
 
 StatusOr<GraphOutcome> OptimiseFirstSession(const SessionHeader& header,

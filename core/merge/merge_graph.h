@@ -42,6 +42,21 @@ StatusOr<std::vector<InterSessionEdge>> KeepConsistentEdges(
     const SessionHeader& new_header, int registrable_keyframes,
     const EdgeConsistencyOptions& options, int* dropped);
 
+// How far the map frame moved from one version to the next, as a controller holding poses
+// in it would see. The map frame is the first session's own frame, so it is measured on that
+// session: its anchor (smallest vertex id) and the best rigid motion (least squares, no
+// scale) of all its vertices from their old to their new positions, evaluated at the anchor.
+// Held whole, the first session gives 0 for both; held by its first vertex, the anchor stays
+// at 0 and the rigid part says how much correcting the first walk turned the map about it.
+struct MapFrameShift {
+  double anchor_m = 0, anchor_rad = 0;  // the anchor vertex's own move
+  double rigid_m = 0, rigid_rad = 0;    // the first session's rigid motion, at the anchor
+};
+
+// MapFrameShift of `after` against `before`; all zero when `before` is empty. The rigid part
+// needs 3 vertices and is 0 with fewer.
+MapFrameShift MeasureMapFrameShift(const MapState& before, const MapState& after);
+
 // Optimises the first session alone (its own edges plus `loops`, all within it) with its
 // first vertex held at its uploaded pose, so the map frame stays the session's own frame.
 // Without loops the poses are the uploaded ones and nothing is optimised.

@@ -53,12 +53,12 @@ std::vector<std::pair<int, int>> SessionLinks(
   return links;
 }
 
-Status AnchorParts(const SessionConnectivity& connectivity, bool whole_session, PoseGraph* graph) {
+Status AnchorParts(const SessionConnectivity& connectivity, PartGauge gauge, PoseGraph* graph) {
   std::vector<int> anchors = connectivity.part_anchor;
   std::sort(anchors.begin(), anchors.end());
   anchors.erase(std::unique(anchors.begin(), anchors.end()), anchors.end());
   for (int session : anchors) {
-    if (whole_session) {
+    if (gauge == PartGauge::kWholeSession) {
       EXOMAP_RETURN_IF_ERROR(graph->SetSessionConstant(session));
       continue;
     }

@@ -35,10 +35,18 @@ StatusOr<SessionConnectivity> FindConnectedSessions(
 std::vector<std::pair<int, int>> SessionLinks(
     const std::vector<std::pair<VertexKey, VertexKey>>& inter_session_edges);
 
-// Holds each linked part's anchor session constant (all its vertices when
-// `whole_session`, otherwise its smallest vertex id), so every part has a fixed frame and the
-// problem is never singular. The map anchor is part of this. kNotFound for an empty session.
-Status AnchorParts(const SessionConnectivity& connectivity, bool whole_session, PoseGraph* graph);
+// What holds a linked part of the graph still (its gauge): its anchor session, the part's
+// smallest session index (session 0 for the map frame).
+enum class PartGauge {
+  kWholeSession,  // every vertex of the anchor session: no later session corrects its drift
+  kFirstVertex,   // the anchor session's smallest vertex id: its other vertices move with
+                  // the loop closures of later sessions (maplab fixes a mission the same way)
+};
+
+// Holds each linked part's gauge constant (PartGauge), so every part has a fixed frame and
+// the problem is never singular. The map anchor is part of this. kNotFound for an empty
+// session.
+Status AnchorParts(const SessionConnectivity& connectivity, PartGauge gauge, PoseGraph* graph);
 
 // The initial alignment of session s implied by one inter-session edge p -> q with p already
 // in the map frame and q in s: T_map_s = T_map_p · T_p_q · T_s_q⁻¹.

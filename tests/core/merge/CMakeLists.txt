@@ -2,3 +2,4 @@
 exomap_add_test(merge_test SOURCES map_merger_test.cc LIBS exomap_core exomap_storage exomap_sim exomap_client)
 exomap_add_test(intra_session_loops_test SOURCES intra_session_loops_test.cc LIBS exomap_core exomap_storage exomap_sim exomap_client)
 exomap_add_test(exo_scenario_merge_test SOURCES exo_scenario_merge_test.cc LIBS exomap_core exomap_storage exomap_sim exomap_client)
+exomap_add_test(merge_graph_test SOURCES merge_graph_test.cc LIBS exomap_core)

@@ -53,7 +53,7 @@ TEST(MultiSessionTest, AnchoringKeepsEachPartFixedAndSolvable) {
                   .ok());
   StatusOr<SessionConnectivity> c = FindConnectedSessions(3, {{0, 1}});
   ASSERT_TRUE(c.ok());
-  ASSERT_TRUE(AnchorParts(*c, /*whole_session=*/true, &graph).ok());
+  ASSERT_TRUE(AnchorParts(*c, PartGauge::kWholeSession, &graph).ok());
   StatusOr<PoseGraphResult> result = graph.Optimize({});
   ASSERT_TRUE(result.ok()) << result.status().ToString();
   EXPECT_TRUE(result->auto_anchored.empty());
