@@ -67,6 +67,12 @@ calls:
 # 0 keeps every session active (the cost then grows with the number of walks). Default 3.
 active_sessions: 3
 
+# A session the merge's own checks refused (an implausible move of earlier sessions, a
+# failed optimisation) is merged again by itself after a later walk of the same places
+# merges, at most this many times (docs/operations.md); 0: never. `exomap sessions show`
+# prints the retries left. Default 3.
+automatic_retries: 3
+
 # CPU priority of background work: merges, rollbacks and remerges, and the feature extraction
 # of uploads run this much nicer (Linux nice, 0-19) than the calls a controller waits for
 # (Localize, TrackSession, PlanPath), so that on a small machine a merge takes the cores only

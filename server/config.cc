@@ -168,6 +168,7 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "log_level") s = ReadScalar(v, key, &config->log_level);
     else if (key == "upload_limits") s = ReadLimits(v, &config->upload_limits);
     else if (key == "active_sessions") s = ReadScalar(v, key, &config->active_sessions);
+    else if (key == "automatic_retries") s = ReadScalar(v, key, &config->automatic_retries);
     else if (key == "background_nice") s = ReadScalar(v, key, &config->background_nice);
     else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
     else if (key == "workers") s = ReadScalar(v, key, &config->workers);
@@ -215,6 +216,9 @@ core::Status ValidateConfig(const ServerConfig& config) {
   }
   if (config.active_sessions < 0) {
     return core::InvalidArgument("active_sessions must be >= 0 (0: every session stays active)");
+  }
+  if (config.automatic_retries < 0 || config.automatic_retries > 100) {
+    return core::InvalidArgument("automatic_retries must be between 0 (never) and 100");
   }
   if (config.shutdown_grace_seconds < 0) {
     return core::InvalidArgument("shutdown_grace_seconds must be >= 0");

@@ -43,6 +43,9 @@ struct ServerConfig {
   std::string log_level = "info";              // trace, debug, info, warn, error
   core::UploadLimits upload_limits;            // per-upload content limits
   int active_sessions = 3;                     // newest map-frame sessions a merge may move
+  // Times a session refused by the merge's own checks is merged again by itself, each after
+  // a later walk of the same places merged (core/pipeline/merge_retries.h); 0: never.
+  int automatic_retries = 3;
   // Nice value added to merges, administrative tasks and feature extraction of uploads, so
   // that Localize, TrackSession and PlanPath get the cores first (0: same priority).
   int background_nice = 10;

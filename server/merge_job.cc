@@ -74,9 +74,9 @@ core::StatusOr<std::unique_ptr<MergeJob>> MergeJob::Create(
 }
 
 void MergeJob::Reject(const std::string& session_id, const std::string& reason,
-                      ProgressBoard& board) {
+                      ProgressBoard& board, bool retry_may_help) {
   spdlog::warn("session {} rejected: {}", session_id, BoundedMessage(reason));
-  core::Status stored = store_->SetSessionState(session_id, SessionState::kRejected, reason);
+  core::Status stored = store_->RecordRejection(session_id, reason, retry_may_help);
   if (!stored.ok())
     spdlog::error("cannot record rejection of {}: {}", session_id, stored.message());
   MergeProgressEvent done = Event(session_id, "done", 1);
@@ -125,6 +125,33 @@ bool MergeJob::Commit(const std::string& session_id, pipeline::MergeOutcome& out
   return true;
 }
 
+void MergeJob::RetrySessionsNear(const std::string& merged_session) {
+  if (!requeue_ || retry_options_.max_automatic_retries == 0) return;
+  core::StatusOr<std::vector<core::SessionSummary>> waiting =
+      store_->ListSessionsToRetry(retry_options_.max_automatic_retries);
+  if (!waiting.ok()) {
+    spdlog::error("cannot list rejected sessions to retry: {}", waiting.status().message());
+    return;
+  }
+  if (waiting->empty()) return;
+  std::map<std::string, int64_t> retries_used;
+  for (const core::SessionSummary& s : *waiting) retries_used[s.id] = s.automatic_retries;
+  for (const pipeline::RetryDecision& retry :
+       pipeline_->SessionsToRetry(*waiting, merged_session, retry_options_)) {
+    const std::string reason = fmt::format(
+        "automatic retry {} of {}: session {} merged, and {} of this session's keyframes "
+        "look like its places",
+        retries_used[retry.session_id] + 1, retry_options_.max_automatic_retries,
+        merged_session, retry.shared_keyframes);
+    if (core::Status s = store_->StartAutomaticRetry(retry.session_id, reason); !s.ok()) {
+      spdlog::warn("session {} not retried: {}", retry.session_id, s.message());
+      continue;
+    }
+    spdlog::info("session {}: {}", retry.session_id, reason);
+    requeue_(retry.session_id);
+  }
+}
+
 void MergeJob::Run(const std::string& session_id, ProgressBoard& board,
                    const std::atomic<bool>& cancelled) {
   try {
@@ -157,7 +184,8 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
   };
   std::optional<pipeline::MergeOutcome> outcome = pipeline_->Merge(session_id, publish, cancelled);
   if (!outcome) return LeaveForNextStart(session_id);
-  if (outcome->rejected) return Reject(session_id, *outcome->rejected, board);
+  if (outcome->rejected)
+    return Reject(session_id, *outcome->rejected, board, outcome->retry_may_help);
 
   publish("commit", 0);
   double seconds_commit = 0;
@@ -191,6 +219,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
   done.map_version = version;
   done.done = true;
   board.Publish(done);
+  RetrySessionsNear(session_id);
 }
 
 }  // namespace exomap::server

@@ -5,6 +5,7 @@
 // the new head on the map view.
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,15 @@ class MergeJob {
   // Retrains the vocabulary (MergePipeline::RetrainVocabulary). Call on the merge worker.
   core::StatusOr<RetrainResult> RetrainVocabulary() { return pipeline_->RetrainVocabulary(); }
 
+  // After each accepted merge, rejected sessions that walked the same places are put back to
+  // received and handed to `requeue` (RetryOptions; core decides which). Without a call to
+  // this, nothing is retried automatically.
+  void set_retries(const core::pipeline::RetryOptions& options,
+                   std::function<void(const std::string&)> requeue) {
+    retry_options_ = options;
+    requeue_ = std::move(requeue);
+  }
+
   // Where each committed merge publishes its snapshot (and rollback reloads land); may stay
   // null (tests of the job alone).
   void set_map_view(MapView* view) { map_view_ = view; }
@@ -65,8 +75,13 @@ class MergeJob {
   // start (a session left merging is one whose merge crashed exomapd; see
   // SqliteStore::RecoverInterruptedMerges).
   void LeaveForNextStart(const std::string& session_id);
-  // Records a refused merge: state rejected with the reason, and a final progress event.
-  void Reject(const std::string& session_id, const std::string& reason, ProgressBoard& board);
+  // Records a refused merge: state rejected with the reason (and whether a later walk of the
+  // same places may help), and a final progress event.
+  void Reject(const std::string& session_id, const std::string& reason, ProgressBoard& board,
+              bool retry_may_help = false);
+  // Puts back to received and requeues the rejected sessions core picks after `merged_session`
+  // merged (MergePipeline::SessionsToRetry).
+  void RetrySessionsNear(const std::string& merged_session);
   // Commits an accepted outcome and makes it the head; false (after rejecting) on failure.
   bool Commit(const std::string& session_id, core::pipeline::MergeOutcome& outcome,
               ProgressBoard& board, double* seconds);
@@ -75,6 +90,8 @@ class MergeJob {
   core::MapStore* maps_;
   std::unique_ptr<core::pipeline::MergePipeline> pipeline_;
   MapView* map_view_ = nullptr;
+  core::pipeline::RetryOptions retry_options_;
+  std::function<void(const std::string&)> requeue_;
 };
 
 }  // namespace exomap::server

@@ -231,6 +231,11 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
         ReleaseFreedMemory();
       });
   server->ctx_.merges = server->merge_queue_.get();
+  core::pipeline::RetryOptions retries;
+  retries.max_automatic_retries = config.automatic_retries;
+  merge_job->set_retries(retries, [queue = server->merge_queue_.get()](const std::string& id) {
+    queue->Enqueue(id);
+  });
   server->feature_pool_ = std::make_unique<FeaturePool>(config.workers, merge_options.features,
                                                          config.background_nice);
   server->ctx_.features = server->feature_pool_.get();

@@ -206,8 +206,17 @@ constexpr const char* kMigration6 = R"sql(
 ALTER TABLE sessions ADD COLUMN interrupted_merges INTEGER NOT NULL DEFAULT 0;
 )sql";
 
+// Migration 7: automatic retries of rejected merges. retry_may_help marks a rejection the
+// map could not yet explain (a later walk of the same places may let the session merge);
+// automatic_retries counts the retries exomapd made of its own accord, against a budget.
+constexpr const char* kMigration7 = R"sql(
+ALTER TABLE sessions ADD COLUMN automatic_retries INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN retry_may_help INTEGER NOT NULL DEFAULT 0
+  CHECK (retry_may_help IN (0, 1));
+)sql";
+
 constexpr const char* kMigrations[] = {kMigration1, kMigration2, kMigration3, kMigration4,
-                                       kMigration5, kMigration6};
+                                       kMigration5, kMigration6, kMigration7};
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kLatestSchemaVersion);
 
 int64_t NowMs() {

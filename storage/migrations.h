@@ -8,7 +8,7 @@
 namespace exomap::storage {
 
 // The newest schema this code knows.
-inline constexpr int kLatestSchemaVersion = 6;
+inline constexpr int kLatestSchemaVersion = 7;
 
 // Returns the schema version of `db` (0 for an empty database).
 core::StatusOr<int> SchemaVersion(Db* db);

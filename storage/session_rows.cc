@@ -10,7 +10,7 @@ using core::StatusOr;
 
 constexpr const char* kSummaryColumns =
     "id, name, device, started_at_ms, uploaded_at_ms, state, reason, vertex_count, edge_count, "
-    "keyframe_count, blob_bytes, content_digest, upload_seq";
+    "keyframe_count, blob_bytes, content_digest, upload_seq, automatic_retries, retry_may_help";
 
 // Reads the kSummaryColumns of the current row.
 StatusOr<core::SessionSummary> SummaryFromRow(const Stmt& row) {
@@ -31,6 +31,8 @@ StatusOr<core::SessionSummary> SummaryFromRow(const Stmt& row) {
   s.blob_bytes = row.Int(10);
   s.content_digest = row.Text(11);
   s.upload_seq = row.Int(12);
+  s.automatic_retries = row.Int(13);
+  s.retry_may_help = row.Int(14) != 0;
   return s;
 }
 
@@ -230,13 +232,10 @@ StatusOr<core::SessionHeader> ReadHeader(Db* db, const std::string& id) {
   return h;
 }
 
-StatusOr<std::vector<core::SessionSummary>> ReadSummariesAfter(Db* db, int64_t after_seq,
-                                                               int limit) {
-  StatusOr<Stmt> stmt = db->Prepare(std::string("SELECT ") + kSummaryColumns +
-                                    " FROM sessions WHERE upload_seq > ? ORDER BY upload_seq "
-                                    "LIMIT ?");
-  if (!stmt.ok()) return stmt.status();
-  stmt->Bind(1, after_seq).Bind(2, int64_t{limit});
+namespace {
+
+// Every row of a statement selecting kSummaryColumns, in its order.
+StatusOr<std::vector<core::SessionSummary>> CollectSummaries(Stmt* stmt) {
   std::vector<core::SessionSummary> out;
   Status read = stmt->ForEachRow([&](const Stmt& r) {
     StatusOr<core::SessionSummary> s = SummaryFromRow(r);
@@ -246,6 +245,28 @@ StatusOr<std::vector<core::SessionSummary>> ReadSummariesAfter(Db* db, int64_t a
   });
   if (!read.ok()) return read;
   return out;
+}
+
+}  // namespace
+
+StatusOr<std::vector<core::SessionSummary>> ReadSummariesAfter(Db* db, int64_t after_seq,
+                                                               int limit) {
+  StatusOr<Stmt> stmt = db->Prepare(std::string("SELECT ") + kSummaryColumns +
+                                    " FROM sessions WHERE upload_seq > ? ORDER BY upload_seq "
+                                    "LIMIT ?");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, after_seq).Bind(2, int64_t{limit});
+  return CollectSummaries(&*stmt);
+}
+
+StatusOr<std::vector<core::SessionSummary>> ReadSummariesToRetry(Db* db,
+                                                                 int64_t max_automatic_retries) {
+  StatusOr<Stmt> stmt = db->Prepare(std::string("SELECT ") + kSummaryColumns +
+                                    " FROM sessions WHERE state = 'rejected' AND retry_may_help "
+                                    "= 1 AND automatic_retries < ? ORDER BY upload_seq");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, max_automatic_retries);
+  return CollectSummaries(&*stmt);
 }
 
 StatusOr<bool> VertexExists(Db* db, const std::string& session_id, int64_t vertex_id) {

@@ -31,6 +31,11 @@ core::StatusOr<core::SessionHeader> ReadHeader(Db* db, const std::string& id);
 core::StatusOr<std::vector<core::SessionSummary>> ReadSummariesAfter(Db* db, int64_t after_seq,
                                                                      int limit);
 
+// Returns the rejected sessions with retry_may_help and fewer than `max_automatic_retries`
+// automatic retries, in upload order.
+core::StatusOr<std::vector<core::SessionSummary>> ReadSummariesToRetry(
+    Db* db, int64_t max_automatic_retries);
+
 // Returns true when the session has a vertex with this id.
 core::StatusOr<bool> VertexExists(Db* db, const std::string& session_id, int64_t vertex_id);
 

@@ -158,6 +158,13 @@ class SqliteStoreImpl : public SqliteStore {
   Status DeleteSession(const std::string& id) override;
   Status SetSessionState(const std::string& id, core::SessionState state,
                          const std::string& reason) override;
+  Status RecordRejection(const std::string& id, const std::string& reason,
+                         bool retry_may_help) override;
+  StatusOr<std::vector<core::SessionSummary>> ListSessionsToRetry(
+      int64_t max_automatic_retries) override {
+    return WithReader([&](Db* db) { return ReadSummariesToRetry(db, max_automatic_retries); });
+  }
+  Status StartAutomaticRetry(const std::string& id, const std::string& reason) override;
   StatusOr<std::shared_ptr<const std::string>> GetBlob(const std::string& session_id,
                                                        int64_t vertex_id, BlobKind kind) override;
   Status PutBlob(const std::string& session_id, int64_t vertex_id, BlobKind kind,
@@ -353,12 +360,41 @@ Status SqliteStoreImpl::SetSessionState(const std::string& id, core::SessionStat
                                         const std::string& reason) {
   std::lock_guard<std::mutex> lock(write_mutex_);
   StatusOr<Stmt> stmt = writer_.Prepare(
-      "UPDATE sessions SET state = ?1, reason = ?2, interrupted_merges = CASE WHEN ?1 = "
-      "'merging' THEN interrupted_merges ELSE 0 END WHERE id = ?3");
+      "UPDATE sessions SET state = ?1, reason = ?2, retry_may_help = 0, interrupted_merges = "
+      "CASE WHEN ?1 = 'merging' THEN interrupted_merges ELSE 0 END WHERE id = ?3");
   if (!stmt.ok()) return stmt.status();
   stmt->Bind(1, std::string_view(core::SessionStateName(state))).Bind(2, reason).Bind(3, id);
   EXOMAP_RETURN_IF_ERROR(stmt->Run());
   if (writer_.Changes() == 0) return core::NotFound("no session with id '" + id + "'");
+  return Status::Ok();
+}
+
+Status SqliteStoreImpl::RecordRejection(const std::string& id, const std::string& reason,
+                                        bool retry_may_help) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  StatusOr<Stmt> stmt = writer_.Prepare(
+      "UPDATE sessions SET state = 'rejected', reason = ?, retry_may_help = ?, "
+      "interrupted_merges = 0 WHERE id = ?");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, reason).Bind(2, int64_t{retry_may_help ? 1 : 0}).Bind(3, id);
+  EXOMAP_RETURN_IF_ERROR(stmt->Run());
+  if (writer_.Changes() == 0) return core::NotFound("no session with id '" + id + "'");
+  return Status::Ok();
+}
+
+Status SqliteStoreImpl::StartAutomaticRetry(const std::string& id, const std::string& reason) {
+  std::lock_guard<std::mutex> lock(write_mutex_);
+  StatusOr<Stmt> stmt = writer_.Prepare(
+      "UPDATE sessions SET state = 'received', reason = ?, retry_may_help = 0, "
+      "automatic_retries = automatic_retries + 1 WHERE id = ? AND state = 'rejected' AND "
+      "retry_may_help = 1");
+  if (!stmt.ok()) return stmt.status();
+  stmt->Bind(1, reason).Bind(2, id);
+  EXOMAP_RETURN_IF_ERROR(stmt->Run());
+  if (writer_.Changes() == 0) {
+    return core::FailedPrecondition("session '" + id +
+                                    "' is no longer a rejected session that a retry may help");
+  }
   return Status::Ok();
 }
 

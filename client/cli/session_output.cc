@@ -26,6 +26,33 @@ nlohmann::json PoseToJson(const core::Pose& p) {
           {"rotation_xyzw", {p.rotation.x(), p.rotation.y(), p.rotation.z(), p.rotation.w()}}};
 }
 
+// What a person can do about a session that is not in the map, one line; empty otherwise.
+std::string WhatToDo(const core::SessionSummary& s) {
+  const std::string remerge = "exomap sessions remerge " + s.id;
+  if (s.state == core::SessionState::kRejected && s.retry_may_help) {
+    if (s.automatic_retries_left > 0) {
+      return "the map could not yet explain this walk: exomapd merges it again by itself when "
+             "a later walk of the same places merges (" +
+             std::to_string(s.automatic_retries_left) +
+             " automatic retries left); to try now: " + remerge;
+    }
+    return "the map could not yet explain this walk and no automatic retry is left: upload a "
+           "walk that covers this session's places and the map's, then run " + remerge;
+  }
+  if (s.state == core::SessionState::kRejected) {
+    return "refused for what it holds (see the reason): fix the recording and upload it under a "
+           "new id, or delete it; once the cause is gone elsewhere (a crash): " + remerge;
+  }
+  if (s.state == core::SessionState::kDisconnected) {
+    return "kept, but linked to nothing in the map: it is linked by itself when a walk that "
+           "covers both its places and the map's merges (no remerge needed)";
+  }
+  if (s.state == core::SessionState::kRolledBack) {
+    return "left out by a rollback: " + remerge + " merges it into the head again";
+  }
+  return "";
+}
+
 }  // namespace
 
 std::string FormatTimeMs(int64_t unix_ms) {
@@ -50,8 +77,13 @@ nlohmann::json SummaryToJson(const core::SessionSummary& s) {
           {"keyframe_count", s.keyframe_count},
           {"blob_bytes", s.blob_bytes},
           {"content_digest", s.content_digest},
-          {"upload_seq", s.upload_seq}};
+          {"upload_seq", s.upload_seq},
+          {"retry_may_help", s.retry_may_help},
+          {"automatic_retries", s.automatic_retries},
+          {"automatic_retries_left", s.automatic_retries_left},
+          {"what_to_do", WhatToDo(s)}};
 }
+
 
 nlohmann::json HeaderToJson(const core::SessionHeader& h) {
   nlohmann::json vertices = nlohmann::json::array();
@@ -104,6 +136,11 @@ void PrintSessionDetails(const core::SessionSummary& s, const core::SessionHeade
       << s.keyframe_count << " keyframes\n"
       << "stored    " << HumanBytes(s.blob_bytes) << " of blobs\n"
       << "digest    " << s.content_digest << "\n";
+  if (s.automatic_retries > 0 || s.retry_may_help) {
+    out << "retries   " << s.automatic_retries << " automatic, " << s.automatic_retries_left
+        << " left\n";
+  }
+  if (const std::string todo = WhatToDo(s); !todo.empty()) out << "next      " << todo << "\n";
   if (header == nullptr) return;
   std::map<std::string, int> labels;
   for (const core::Vertex& v : header->vertices) ++labels[v.label.empty() ? "(none)" : v.label];

@@ -4,6 +4,7 @@ target_sources(exomap_core PRIVATE
   map_layers.cc
   merge_pipeline.cc
   merge_pipeline_admin.cc
+  merge_pipeline_retries.cc
   session_maps.cc
   session_submap.cc
 )

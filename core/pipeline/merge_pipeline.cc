@@ -76,6 +76,7 @@ StatusOr<std::optional<MergeOutcome>> MergePipeline::RunStages(
   if (cancelled) return stop;
   if (!result->accepted) {
     outcome.rejected = result->reason;
+    outcome.retry_may_help = true;
     outcome.result = std::move(result).value();
     return std::optional<MergeOutcome>(std::move(outcome));
   }

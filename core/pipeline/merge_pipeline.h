@@ -16,6 +16,7 @@
 #include "core/merge/keyframe_features.h"
 #include "core/merge/map_merger.h"
 #include "core/pipeline/map_layers.h"
+#include "core/pipeline/merge_retries.h"
 #include "core/store/map_store.h"
 #include "core/store/session_store.h"
 
@@ -26,6 +27,10 @@ struct MergeOutcome {
   // Set when the merge was refused (the session should be recorded rejected with it);
   // empty when `result` and `layers` make the next version.
   std::optional<std::string> rejected;
+  // With `rejected`: the merge was attempted and refused by its own checks (an implausible
+  // move, a failed optimisation), so a later walk of the same places may let the session
+  // merge (merge_retries.h); false for bad input and errors.
+  bool retry_may_help = false;
   merge::MergeResult result;  // result.state.version is the number to commit under
   MapLayers layers;           // the new version's layers
   LayerUpdateReport layer_report;
@@ -75,6 +80,15 @@ class MergePipeline {
   // transaction, and rebuilds the index. FailedPrecondition when nothing is merged.
   StatusOr<RetrainResult> RetrainVocabulary();
 
+  // Of `rejected` (SessionStore::ListSessionsToRetry), those to merge again now that
+  // `merged_session` is in the map: retry_may_help set, budget left, and enough keyframes
+  // matched to it (RetryOptions). Reads only their BoW blobs, so the cost grows with the
+  // sessions waiting for a retry, not with the map; a session whose blobs cannot be read is
+  // left out (and logged). Call after Accept.
+  std::vector<RetryDecision> SessionsToRetry(const std::vector<SessionSummary>& rejected,
+                                             const std::string& merged_session,
+                                             const RetryOptions& options) const;
+
   // What Localize searches at the head: the merger's vocabulary and keyframe index (shared,
   // not copied) and each indexed session's camera; null when nothing is indexed.
   std::shared_ptr<const localization::LocalizationIndex> LocalizationIndexOfHead();
@@ -97,6 +111,10 @@ class MergePipeline {
                                                   const std::atomic<bool>& cancelled);
   // Makes sure a vocabulary exists, training one from this session's ORB features if not.
   Status EnsureVocabulary(const std::string& session_id);
+  // How many of a stored session's keyframes have a keyframe of `merged_session` among their
+  // `candidates` best BoW matches at the head.
+  StatusOr<int> KeyframesMatchedTo(const std::string& session_id,
+                                   const std::string& merged_session, int candidates) const;
   // Loads the head version's layers; on error starts from none, so that the next merge
   // rebuilds them from every session.
   void ReloadLayers();

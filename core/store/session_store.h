@@ -35,6 +35,13 @@ struct SessionSummary {
   int64_t blob_bytes = 0;      // stored size of all its blobs
   std::string content_digest;  // hex SHA-256 of the uploaded content
   int64_t upload_seq = 0;      // 1, 2, 3... in upload order
+  // Rejected because the map could not yet explain the session (RecordRejection): a later
+  // walk of the same places may let it merge, and exomapd then retries it by itself.
+  bool retry_may_help = false;
+  int64_t automatic_retries = 0;  // merges exomapd retried of its own accord (StartAutomaticRetry)
+  // Retries the daemon's budget still allows: exomapd fills it in for its clients (the store
+  // does not know the budget and leaves it 0).
+  int64_t automatic_retries_left = 0;
 };
 
 // One page of sessions in upload order.
@@ -73,9 +80,24 @@ class SessionStore {
   // rolled-back session goes with the abandoned versions that hold it (docs/operations.md).
   virtual Status DeleteSession(const std::string& id) = 0;
 
-  // Records a new lifecycle state and its reason.
+  // Records a new lifecycle state and its reason (and clears retry_may_help).
   virtual Status SetSessionState(const std::string& id, SessionState state,
                                  const std::string& reason) = 0;
+
+  // Records a refused merge: state rejected, the reason, and whether a later walk of the
+  // same places may let the session merge (retry_may_help).
+  virtual Status RecordRejection(const std::string& id, const std::string& reason,
+                                 bool retry_may_help) = 0;
+
+  // The rejected sessions with retry_may_help set and fewer than `max_automatic_retries`
+  // automatic retries, in upload order.
+  virtual StatusOr<std::vector<SessionSummary>> ListSessionsToRetry(
+      int64_t max_automatic_retries) = 0;
+
+  // Puts a rejected session with retry_may_help back to received with `reason` (why it is
+  // tried again) and counts one more automatic retry, in one statement; kFailedPrecondition
+  // (nothing changed) when the session is not such a rejected session any more.
+  virtual Status StartAutomaticRetry(const std::string& id, const std::string& reason) = 0;
 
   // Returns one blob's bytes (checksum verified, kDataLoss on mismatch), through a cache
   // bounded in bytes. kNotFound when the keyframe has no such blob.

@@ -123,6 +123,9 @@ void ToProto(const core::SessionSummary& in, v1::SessionSummary* out) {
   out->set_blob_bytes(in.blob_bytes);
   out->set_content_digest(in.content_digest);
   out->set_upload_seq(in.upload_seq);
+  out->set_retry_may_help(in.retry_may_help);
+  out->set_automatic_retries(in.automatic_retries);
+  out->set_automatic_retries_left(in.automatic_retries_left);
 }
 
 core::Pose FromProto(const v1::Pose& p) {
@@ -224,6 +227,9 @@ core::StatusOr<core::SessionSummary> FromProto(const v1::SessionSummary& in) {
   out.blob_bytes = in.blob_bytes();
   out.content_digest = in.content_digest();
   out.upload_seq = in.upload_seq();
+  out.retry_may_help = in.retry_may_help();
+  out.automatic_retries = in.automatic_retries();
+  out.automatic_retries_left = in.automatic_retries_left();
   return out;
 }
 

@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+
 #include "server/client_text.h"
 #include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
@@ -32,6 +34,14 @@ core::Status DeleteAfterInterruptedMerge(ServiceContext& ctx, const std::string&
   });
 }
 
+// The summary as clients see it: with the automatic retries the daemon's budget still
+// allows a session rejected by the merge's own checks.
+core::SessionSummary WithRetriesLeft(core::SessionSummary s, int budget) {
+  const bool waiting = s.state == core::SessionState::kRejected && s.retry_may_help;
+  s.automatic_retries_left = waiting ? std::max<int64_t>(0, budget - s.automatic_retries) : 0;
+  return s;
+}
+
 }  // namespace
 
 grpc::Status HandleGetSession(ServiceContext& ctx, const v1::GetSessionRequest& request,
@@ -40,7 +50,8 @@ grpc::Status HandleGetSession(ServiceContext& ctx, const v1::GetSessionRequest& 
   if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
   core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
   if (!summary.ok()) return ToGrpcStatus(summary.status());
-  convert::ToProto(*summary, response->mutable_session());
+  convert::ToProto(WithRetriesLeft(*summary, ctx.config.automatic_retries),
+                   response->mutable_session());
   if (request.include_graph()) {
     core::StatusOr<core::SessionHeader> header = ctx.store->GetSessionHeader(id);
     if (!header.ok()) return ToGrpcStatus(header.status());
@@ -58,7 +69,9 @@ grpc::Status HandleListSessions(ServiceContext& ctx, const v1::ListSessionsReque
   page_size = std::min(page_size, kMaxPageSize);
   core::StatusOr<core::SessionPage> page = ctx.store->ListSessions(page_size, request.page_token());
   if (!page.ok()) return ToGrpcStatus(page.status());
-  for (const core::SessionSummary& s : page->sessions) convert::ToProto(s, response->add_sessions());
+  for (const core::SessionSummary& s : page->sessions) {
+    convert::ToProto(WithRetriesLeft(s, ctx.config.automatic_retries), response->add_sessions());
+  }
   response->set_next_page_token(page->next_page_token);
   return grpc::Status::OK;
 }

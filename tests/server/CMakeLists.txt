@@ -7,6 +7,8 @@ exomap_add_test(server_place_labels_test SOURCES place_labels_test.cc LIBS exoma
 exomap_add_test(server_navigation_convert_test SOURCES convert/navigation_convert_test.cc
   LIBS exomap_convert)
 exomap_add_test(server_merge_queue_test SOURCES merge_queue_test.cc LIBS exomap_server)
+exomap_add_test(server_merge_retries_test SOURCES merge_retries_test.cc
+  LIBS exomap_server exomap_storage exomap_sim)
 exomap_add_test(server_session_service_test SOURCES session_service_test.cc
   LIBS exomap_server exomap_client)
 

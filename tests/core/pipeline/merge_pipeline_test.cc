@@ -64,9 +64,11 @@ class MergePipelineTest : public ::testing::Test {
 
   // A pipeline on `store` (the test's own when null); `active` newest sessions may move.
   std::unique_ptr<MergePipeline> NewPipeline(mt::TempStore* store = nullptr, int active = 0,
-                                             bool settled_in_memory = false) {
+                                             bool settled_in_memory = false,
+                                             const DisplacementLimits& limits = {}) {
     storage::SqliteStore* st = store ? store->store.get() : store_->store.get();
     merge::MergeOptions options;
+    options.displacement = limits;
     options.workers = 2;
     options.features.workers = 2;
     options.active_sessions = active;
@@ -175,9 +177,72 @@ TEST_F(MergePipelineTest, AFailingStageRejectsWithTheReasonAndLeavesTheHead) {
   ASSERT_TRUE(broken.has_value());
   ASSERT_TRUE(broken->rejected);
   EXPECT_NE(broken->rejected->find("vertex 0"), std::string::npos) << *broken->rejected;
+  EXPECT_FALSE(broken->retry_may_help) << "a broken upload is not retried by itself";
 
   EXPECT_EQ(pipeline->head().version, before.version);
   EXPECT_EQ(pipeline->head().sessions, before.sessions);
+}
+
+// The third walk's edges move the earlier walks; with limits that allow no move at all the
+// merge's own check refuses it. That is a refusal a later walk of the same places may undo,
+// so the walk is picked for a retry once another walk of the lab merges, and once retried
+// (here with the default limits, as after a change of config) it merges.
+TEST_F(MergePipelineTest, AWalkRefusedByTheMergesChecksIsRetriedAfterAWalkOfTheSamePlaces) {
+  DisplacementLimits none;
+  none.max_translation = 1e-6;
+  none.max_rotation = 1e-6;
+  none.translation_per_metre = 0;
+  none.rotation_per_metre = 0;
+  {
+    std::unique_ptr<MergePipeline> usual = NewPipeline();
+    ASSERT_NE(usual, nullptr);
+    ASSERT_EQ(MergeAndCommit(*usual, *first_), SessionState::kMerged);
+    ASSERT_EQ(MergeAndCommit(*usual, *second_), SessionState::kMerged);
+  }
+  std::unique_ptr<MergePipeline> strict = NewPipeline(nullptr, 0, false, none);  // reloads
+  ASSERT_NE(strict, nullptr);
+  std::optional<MergeOutcome> refused = strict->Merge(*third_, nullptr, not_cancelled_);
+  ASSERT_TRUE(refused.has_value());
+  ASSERT_TRUE(refused->rejected) << "the third walk should move the earlier ones";
+  EXPECT_NE(refused->rejected->find("implausibl"), std::string::npos) << *refused->rejected;
+  EXPECT_TRUE(refused->retry_may_help);
+  ASSERT_TRUE(sessions()->RecordRejection(*third_, *refused->rejected, true).ok());
+
+  StatusOr<SessionSummary> waiting = sessions()->GetSessionSummary(*third_);
+  ASSERT_TRUE(waiting.ok());
+  EXPECT_EQ(waiting->state, SessionState::kRejected);
+  EXPECT_TRUE(waiting->retry_may_help);
+  StatusOr<std::vector<SessionSummary>> listed = sessions()->ListSessionsToRetry(3);
+  ASSERT_TRUE(listed.ok());
+  ASSERT_EQ(listed->size(), 1u);
+  EXPECT_EQ(listed->front().id, *third_);
+
+  const RetryOptions retries;
+  std::vector<RetryDecision> picked = strict->SessionsToRetry(*listed, *second_, retries);
+  ASSERT_EQ(picked.size(), 1u) << "the third walk walks the second one's lab";
+  EXPECT_EQ(picked[0].session_id, *third_);
+  EXPECT_GE(picked[0].shared_keyframes, retries.min_shared_keyframes);
+  EXPECT_TRUE(strict->SessionsToRetry(*listed, "a session not in the map", retries).empty());
+  SessionSummary spent = listed->front();
+  spent.automatic_retries = retries.max_automatic_retries;
+  EXPECT_TRUE(strict->SessionsToRetry({spent}, *second_, retries).empty()) << "budget spent";
+
+  ASSERT_TRUE(sessions()->StartAutomaticRetry(*third_, "retry 1").ok());
+  EXPECT_EQ(sessions()->StartAutomaticRetry(*third_, "retry 2").code(),
+            StatusCode::kFailedPrecondition)
+      << "a session already put back to received is not retried twice";
+  StatusOr<SessionSummary> retried = sessions()->GetSessionSummary(*third_);
+  ASSERT_TRUE(retried.ok());
+  EXPECT_EQ(retried->state, SessionState::kReceived);
+  EXPECT_EQ(retried->automatic_retries, 1);
+  EXPECT_FALSE(retried->retry_may_help);
+  StatusOr<std::vector<SessionSummary>> none_left = sessions()->ListSessionsToRetry(3);
+  ASSERT_TRUE(none_left.ok());
+  EXPECT_TRUE(none_left->empty());
+
+  std::unique_ptr<MergePipeline> relaxed = NewPipeline();  // reloads the head from the store
+  ASSERT_NE(relaxed, nullptr);
+  EXPECT_EQ(MergeAndCommit(*relaxed, *third_), SessionState::kMerged);
 }
 
 TEST_F(MergePipelineTest, ACancelledMergeReturnsNothingAndChangesNothing) {
