@@ -71,11 +71,12 @@ struct LocalizeOptions {
   double same_place_radius = 3.0;  // metres between a candidate's map pose and the answer
   float min_bow_score = 0;    // candidates below are not registered
   int max_keyframes = 32;     // more query keyframes in one request: RESOURCE_EXHAUSTED
-  // The registration covariance is over-confident (depth taken as exact): it is scaled,
-  // then its diagonal raised to these floors, as the merge does for its edges.
-  double covariance_scale = 25.0;
-  double min_translation_sigma = 0.02;  // metres
-  double min_rotation_sigma = 0.0087;   // radians
+  // The registration covariance (calibrated there: RegistrationOptions::
+  // pixel_variance_scale) is scaled, then its diagonal raised to these floors, as the merge
+  // does for its edges (MergeOptions, same defaults).
+  double covariance_scale = 1.0;
+  double min_translation_sigma = 0.002;  // metres
+  double min_rotation_sigma = 0.0005;    // radians
   FusionOptions fusion;
   int workers = 0;  // candidate registrations at once (0: one per core)
 

@@ -176,6 +176,14 @@ double AreaFraction(const Correspondences& c, const PinholeCamera& cam, const Im
   return (hi - lo).prod() / (w * h);
 }
 
+// The calibrated covariance of a refinement (RegistrationOptions::pixel_variance_scale):
+// the pixel part with its noise floored and scaled, plus the depth part unchanged.
+Matrix6d CalibratedCovariance(const PoseRefinement& refined, const RegistrationOptions& options) {
+  const double floor2 = options.min_pixel_stddev * options.min_pixel_stddev;
+  const double sigma2 = options.pixel_variance_scale * std::max(refined.sigma2_px, floor2);
+  return sigma2 * refined.unit_pixel_covariance + refined.depth_covariance;
+}
+
 // sqrt(second / largest eigenvalue) of the 3D points' scatter: ~0 when nearly collinear.
 double SpreadRatio(const Correspondences& c) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
@@ -202,6 +210,9 @@ bool RegistrationOptions::IsValid(std::string* error) const {
   } else if (refine_iterations < 1 || !(max_translation_stddev > 0) ||
              !(depth_stddev_coefficient >= 0)) {
     *error = "need refine_iterations >= 1, max_translation_stddev > 0, depth coefficient >= 0";
+  } else if (!(pixel_variance_scale > 0) || !std::isfinite(pixel_variance_scale) ||
+             !(min_pixel_stddev >= 0) || !std::isfinite(min_pixel_stddev)) {
+    *error = "need a finite pixel_variance_scale > 0 and a finite min_pixel_stddev >= 0";
   } else {
     return true;
   }
@@ -320,7 +331,7 @@ RegistrationResult Register(const ImageFeatures& query, const PinholeCamera& que
   }
   r.inliers = d.inliers;
   r.T_candidate_query = T;
-  r.covariance_camera = refined->covariance;
+  r.covariance_camera = CalibratedCovariance(*refined, options);
   r.T_base = candidate_camera.T_base_camera * T * query_camera.T_base_camera.inverse();
   const Matrix6d ad = RightPerturbationAdjoint(query_camera.T_base_camera);
   r.covariance_base = ad * r.covariance_camera * ad.transpose();
@@ -329,7 +340,7 @@ RegistrationResult Register(const ImageFeatures& query, const PinholeCamera& que
   d.inlier_area_fraction = AreaFraction(in, query_camera, query);
   d.point_spread_ratio = SpreadRatio(in);
   const double max_sd = std::sqrt(
-      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(r.covariance_camera.topLeftCorner<3, 3>())
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(refined->covariance.topLeftCorner<3, 3>())
           .eigenvalues()(2));
   if (d.inlier_area_fraction < options.min_inlier_area_fraction) {
     return Fail(

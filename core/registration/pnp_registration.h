@@ -9,10 +9,11 @@
 //                        T_base_camera(query)^-1 (the paper's T-hat(b_p, b_q)).
 // Covariance: of a right perturbation delta = (x, y, z, rx, ry, rz) (metres, radians),
 //   T_true = T_hat * (Exp(r), t), the ordering of core::Edge's information matrix.
-//   It is (J^T J)^-1 * sigma^2 with J the Jacobian of the inliers' query reprojection
-//   residuals w.r.t. delta at the solution, sigma^2 = sum(r^2) / (2n - 6), plus the
-//   candidate depth noise term when depth_stddev_coefficient > 0. In base frames
-//   it is Ad(T_base_camera(query)) * C * Ad(...)^T.
+//   It is k * max(sigma^2, s0^2) * (J^T J)^-1 with J the Jacobian of the inliers' query
+//   reprojection residuals w.r.t. delta at the solution, sigma^2 = sum(r^2) / (2n - 6),
+//   k = pixel_variance_scale and s0 = min_pixel_stddev (the calibration: see
+//   RegistrationOptions), plus the candidate depth noise term when
+//   depth_stddev_coefficient > 0. In base frames it is Ad(T_base_camera(query)) * C * Ad(...)^T.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -46,6 +47,18 @@ struct RegistrationOptions {
   // Candidate depth noise sigma_z = c * z^2 (1/m) added to the covariance; 0 = depth taken as
   // exact (pure reprojection covariance). Stereo: StereoDepthStddevCoefficient().
   double depth_stddev_coefficient = 0;
+  // Calibration of the covariance (docs/benchmarks.md, "Registration covariance"). The
+  // refinement's sigma^2 (J^T J)^-1 takes the inliers' pixel errors as independent; those of
+  // real and rendered keyframes are not (feature localisation across views, depth looked up
+  // at the nearest pixel), and it was 5-15x over-confident. The covariance reported is
+  //   pixel_variance_scale * max(sigma^2, min_pixel_stddev^2) * (J^T J)^-1 + depth term.
+  // 6.5 makes the mean NEES 6 on simulated pairs with known truth (the `human` and `exo`
+  // scenarios, seed 2). The floor matters only for nearly identical views, whose residuals
+  // say 0.01 px. 1 and 0 give the uncalibrated covariance.
+  // The degeneracy test (max_translation_stddev) reads the uncalibrated one, so the
+  // calibration does not change which registrations are accepted.
+  double pixel_variance_scale = 6.5;
+  double min_pixel_stddev = 0.1;  // pixels
 
   // Returns true when the options are usable; otherwise fills *error.
   bool IsValid(std::string* error) const;

@@ -124,8 +124,10 @@ StatusOr<PoseRefinement> RefinePose(const std::vector<Eigen::Vector3d>& points_c
   // covariance errs on the large side.
   const double sigma2 = std::max(lin.cost / std::max(1, 2 * lin.used - 6), 1e-4);
   out.sigma2_px = sigma2;
-  out.covariance = sigma2 * h_inv + h_inv * depth_term * h_inv;
-  out.covariance = 0.5 * (out.covariance + out.covariance.transpose()).eval();
+  out.unit_pixel_covariance = 0.5 * (h_inv + h_inv.transpose());
+  out.depth_covariance = h_inv * depth_term * h_inv;
+  out.depth_covariance = 0.5 * (out.depth_covariance + out.depth_covariance.transpose()).eval();
+  out.covariance = sigma2 * out.unit_pixel_covariance + out.depth_covariance;
   return out;
 }
 

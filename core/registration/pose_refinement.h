@@ -16,7 +16,10 @@ namespace exomap::core::registration {
 struct PoseRefinement {
   Eigen::Isometry3d T_candidate_query = Eigen::Isometry3d::Identity();
   Matrix6d covariance = Matrix6d::Zero();  // right perturbation (x, y, z, rx, ry, rz)
-  double rms_px = 0;                       // reprojection RMS at the solution
+  // Its two parts: covariance = sigma2_px * unit_pixel_covariance + depth_covariance.
+  Matrix6d unit_pixel_covariance = Matrix6d::Zero();  // (J^T J)^-1: per px^2 of pixel noise
+  Matrix6d depth_covariance = Matrix6d::Zero();       // the depth noise term (0 without)
+  double rms_px = 0;                                  // reprojection RMS at the solution
   double sigma2_px = 0;  // pixel noise variance used in the covariance (from residuals)
   int iterations = 0;
 };
