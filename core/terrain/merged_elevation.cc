@@ -20,11 +20,12 @@ struct LatticeRange {
   bool Contains(int64_t x, int64_t y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
 };
 
-// The mean z of one cluster's kept points in one cell.
+// One cluster's kept points in one cell: their z sum and count (the mean) and z extent.
 struct ClusterCell {
   int64_t index;  // grid index
   double sum;
   int32_t count;
+  float lowest, highest;
 };
 
 // The x-y box of the points (empty for none).
@@ -133,9 +134,12 @@ std::vector<ClusterCell> CellsOf(const std::vector<Eigen::Vector3f>& crop, const
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<ClusterCell> cells;
   for (const auto& [index, z] : binned) {
-    if (cells.empty() || cells.back().index != index) cells.push_back({index, 0.0, 0});
-    cells.back().sum += z;
-    cells.back().count++;
+    if (cells.empty() || cells.back().index != index) cells.push_back({index, 0.0, 0, z, z});
+    ClusterCell& cell = cells.back();
+    cell.sum += z;
+    cell.count++;
+    cell.lowest = std::min(cell.lowest, z);
+    cell.highest = std::max(cell.highest, z);
   }
   return cells;
 }
@@ -156,9 +160,24 @@ GridWindow WindowOf(const LatticeRange& range, const GridGeometry& grid) {
           static_cast<int>(std::clamp<int64_t>(range.y1 - oy + 1, 0, grid.height))};
 }
 
+// The elevation of a cell from its kept points: their mean, or their top when they rise
+// more than obstacle_height from their lowest point. Such a cell holds a vertical face
+// standing on its ground (a wall, a chair's side, what is left of a removed box), and the
+// mean of its floor and face points would put anywhere from the floor to the top: a mean
+// just under obstacle_height is no obstacle but a step that closes every cell within a
+// stride (a walked path beside a chair, a corridor where a box stood). Its top makes it
+// the obstacle it is; cells with less extent (floors, steps, ramps) keep the paper's mean.
+float CellElevation(double sum, int64_t count, float lowest, float highest,
+                    const TerrainOptions& options) {
+  if (count == 0) return kUnknown;
+  if (highest - lowest > options.obstacle_height) return highest;
+  return static_cast<float>(sum / count);
+}
+
 // Writes the merged elevation of every cell in `range` (and in the grid): per cell, the
-// cluster means within height_gap of the lowest, averaged by point count; unknown where no
-// cluster saw the cell. Returns the number of cells written.
+// clusters whose means lie within height_gap of the lowest, their points taken together
+// (CellElevation); unknown where no cluster saw the cell. Returns the number of cells
+// written.
 int64_t MergeCrops(const std::vector<std::vector<Eigen::Vector3f>>& crops, const LatticeRange& range,
                    const TerrainOptions& options, ElevationMap& map) {
   const GridGeometry& grid = map.grid;
@@ -179,18 +198,22 @@ int64_t MergeCrops(const std::vector<std::vector<Eigen::Vector3f>>& crops, const
     }
   std::vector<double> sum(n, 0.0);
   std::vector<int64_t> count(n, 0);
+  std::vector<float> bottom(n, std::numeric_limits<float>::infinity());
+  std::vector<float> top(n, -std::numeric_limits<float>::infinity());
   for (const auto& cells : per_crop)
     for (const ClusterCell& c : cells) {
       const int64_t l = local(c.index);
       if (c.sum / c.count > lowest[l] + options.height_gap) continue;
       sum[l] += c.sum;
       count[l] += c.count;
+      bottom[l] = std::min(bottom[l], c.lowest);
+      top[l] = std::max(top[l], c.highest);
     }
   for (int row = win.row0; row < win.row1; ++row)
     for (int col = win.col0; col < win.col1; ++col) {
       const int64_t l = static_cast<int64_t>(row - win.row0) * win.width() + (col - win.col0);
       map.elevation[grid.Index(col, row)] =
-          count[l] > 0 ? static_cast<float>(sum[l] / count[l]) : kUnknown;
+          CellElevation(sum[l], count[l], bottom[l], top[l], options);
     }
   return n;
 }

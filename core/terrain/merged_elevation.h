@@ -26,8 +26,11 @@ struct ElevationBuildReport {
 // centres). Each cluster's crop is overhang-filtered and averaged per cell on one grid
 // (aligned to multiples of options.cell, covering every cluster's bounds that holds
 // points). Where several clusters see a cell, their cell means within options.height_gap
-// of the lowest one are averaged (weighted by point count), higher ones dropped. With no
-// clusters, the whole cloud is one crop. Traversability is computed on the merged grid.
+// of the lowest one are averaged (weighted by point count), higher ones dropped. A cell
+// whose kept points rise more than options.obstacle_height from their lowest (a vertical
+// face on its ground) takes their top instead of their mean, so it is an obstacle and no
+// step. With no clusters, the whole cloud is one crop. Traversability is computed on the
+// merged grid.
 ElevationMap BuildMergedElevationMap(const std::vector<Eigen::Vector3f>& points,
                                      const std::vector<PlaceCluster>& clusters,
                                      const TerrainOptions& options,

@@ -79,6 +79,49 @@ TEST(MergedElevationTest, ClustersSeeFloorNotCeilingAndDoorwayIsOpen) {
   EXPECT_FLOAT_EQ(at(5.05, 1.0).second, 0.0f) << "wall";
 }
 
+// The traversability of the cell holding (x, y) in `map`, and its elevation.
+std::pair<float, float> ElevationAndTraversabilityAt(const ElevationMap& map, double x, double y) {
+  const Eigen::Vector2i c = map.grid.CellOf(x, y);
+  const int64_t i = map.grid.Index(c.x(), c.y());
+  return {map.elevation[i], map.traversability[i]};
+}
+
+TEST(MergedElevationTest, AnObjectSeenOnlyAtItsFootLeavesTheFloorBesideItWalkable) {
+  // A 2 m side of a chair or box that the cameras saw only up to 0.35 m (or the lower rim
+  // of a removed box that a later walk did not see free), standing on the floor: its cells
+  // hold one floor voxel and six face voxels. Their mean (0.175 m) is 0.15 m above the floor,
+  // no obstacle by the 0.16 m rule but a step as high as the exoskeleton can take, which
+  // closed every cell within a stride: the planner found no way along a walked path 0.3 m
+  // beside it.
+  std::vector<Eigen::Vector3f> cloud;
+  AddFloor(cloud, 0, 3, 0, 2);
+  AddBlock(cloud, 1.5, 1.55, 0.0, 2.0, 0.05, 0.35);
+  const ElevationMap map = BuildMergedElevationMap(cloud, {}, TerrainOptions());
+  const auto [face_elevation, face_t] = ElevationAndTraversabilityAt(map, 1.525, 1.0);
+  EXPECT_FLOAT_EQ(face_t, 0.0f) << "the face is an obstacle";
+  EXPECT_NEAR(face_elevation, 0.325f, 1e-5) << "at the height of its top";
+  EXPECT_FLOAT_EQ(ElevationAndTraversabilityAt(map, 1.825, 1.0).second, 1.0f)
+      << "floor 0.3 m beside the face";
+  EXPECT_FLOAT_EQ(ElevationAndTraversabilityAt(map, 1.225, 1.0).second, 1.0f)
+      << "floor 0.3 m on its other side";
+}
+
+TEST(MergedElevationTest, FloorsAndStepsKeepTheMeanOfTheirPoints) {
+  // Two sessions put a floor one voxel apart, and a 10 cm step's riser cells hold the floor,
+  // the riser and the step's top: none rises more than obstacle_height, so all keep the
+  // mean height and the step stays walkable.
+  std::vector<Eigen::Vector3f> cloud;
+  AddFloor(cloud, 0, 2, 0, 2);
+  AddPlate(cloud, 0, 1, 0, 2, 0.05);                // the second session's floor, 5 cm up
+  AddBlock(cloud, 2, 2.05, 0, 2, 0.0, 0.1);         // the riser: z 0.025 and 0.075
+  AddPlate(cloud, 2, 3, 0, 2, 0.1);                 // the step's top: z 0.125
+  const ElevationMap map = BuildMergedElevationMap(cloud, {}, TerrainOptions());
+  EXPECT_NEAR(ElevationAndTraversabilityAt(map, 0.5, 1.0).first, 0.05f, 1e-5);
+  const auto [riser_elevation, riser_t] = ElevationAndTraversabilityAt(map, 2.025, 1.0);
+  EXPECT_NEAR(riser_elevation, 0.075f, 1e-5);
+  EXPECT_GT(riser_t, 0.0f) << "a 10 cm step is walkable";
+}
+
 TEST(MergedElevationTest, NoClustersUsesTheWholeCloud) {
   const ElevationMap with = BuildMergedElevationMap(Building(), {ClusterOver("all", -1, -1, 11, 6)}, TerrainOptions());
   const ElevationMap without = BuildMergedElevationMap(Building(), {}, TerrainOptions());
