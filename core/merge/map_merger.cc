@@ -97,6 +97,9 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   if (options.gauge != PartGauge::kWholeSession && options.gauge != PartGauge::kFirstVertex) {
     return InvalidArgument("gauge must be kWholeSession or kFirstVertex");
   }
+  if (options.active_sessions < 0 || options.reached_sessions < 0) {
+    return InvalidArgument("active_sessions and reached_sessions must be at least 0");
+  }
 
   MergeResult result;
   result.session_id = session_id;

@@ -122,6 +122,14 @@ struct MergeOptions {
   // sessions' volumetric maps it moves (core/pipeline/map_layers.h), so the cost of a merge
   // stays flat as walks accumulate. 0 optimises every session (the paper's full graph).
   int active_sessions = 0;
+  // Besides the newest active_sessions, up to this many older map-frame sessions that the
+  // merge's new inter-session edges reach move too (those most edges reach; ties: the
+  // newer), so a walk corrects the earlier walks of the same places however old they are.
+  // It bounds what the optimisation moves, not the layers' cost: a moved session older than
+  // the window makes the settled layer fold again from nothing (core/pipeline/map_layers.h),
+  // whose cost grows with history, so it is 0 (none) until the layers can fold from the
+  // oldest moved session. Replayed on 20 exo walks it did no better than a window of 5.
+  int reached_sessions = 0;
   // Query keyframes registered at once (0: one per core). The edges do not depend on it.
   int workers = 0;
   // Constraints added to this merge as if registration had found them (manual constraints,

@@ -5,6 +5,7 @@
 #include <climits>
 #include <cmath>
 #include <optional>
+#include <set>
 
 #include "core/merge/intra_session_loops.h"
 
@@ -68,22 +69,61 @@ std::map<int, const InterSessionEdge*> ConsensusEdgePerPart(
   return best;
 }
 
-// Holds constant every map-frame session of `previous` but the newest `active` ones
-// (MergeOptions::active_sessions; 0 holds none). Sessions are indexed as in `sessions`.
-Status HoldOldSessions(const std::vector<std::string>& sessions, const MapState& previous,
-                       int active, PoseGraph* graph) {
-  if (active <= 0) return Status::Ok();
+// The map-frame sessions of `previous` outside the newest `active` ones (all when active is
+// 0: none), oldest first, as indices of `sessions`; InvalidArgument when `sessions` does not
+// begin with previous.sessions.
+StatusOr<std::vector<int>> SessionsOutsideWindow(const std::vector<std::string>& sessions,
+                                                 const MapState& previous, int active) {
   std::vector<int> map_frame;
   for (size_t i = 0; i < previous.sessions.size(); ++i) {
     if (!previous.disconnected.count(previous.sessions[i])) {
       map_frame.push_back(static_cast<int>(i));
     }
   }
-  for (size_t k = 0; k + active < map_frame.size(); ++k) {
+  std::vector<int> outside;
+  for (size_t k = 0; active > 0 && k + active < map_frame.size(); ++k) {
     if (sessions[map_frame[k]] != previous.sessions[map_frame[k]]) {
       return InvalidArgument("the merge's sessions are not the previous map's in merge order");
     }
-    EXOMAP_RETURN_IF_ERROR(graph->SetSessionConstant(map_frame[k]));
+    outside.push_back(map_frame[k]);
+  }
+  return outside;
+}
+
+// Of `outside`, the at most `most` sessions the most new inter-session edges reach (ties: the
+// newer), which move in this merge though older than the window.
+std::set<int> ReachedSessions(const std::vector<int>& outside,
+                              const std::vector<InterSessionEdge>& new_edges,
+                              const std::map<std::string, int>& index, int most) {
+  std::map<int, int> edges_into;
+  for (const InterSessionEdge& e : new_edges) {
+    if (e.is_intra_session()) continue;
+    const int from = index.at(e.from_session);
+    if (std::find(outside.begin(), outside.end(), from) != outside.end()) ++edges_into[from];
+  }
+  std::vector<std::pair<int, int>> ranked;  // (edges, session)
+  for (const auto& [session, count] : edges_into) ranked.push_back({count, session});
+  std::sort(ranked.rbegin(), ranked.rend());
+  std::set<int> reached;
+  for (size_t i = 0; i < ranked.size() && static_cast<int>(i) < most; ++i) {
+    reached.insert(ranked[i].second);
+  }
+  return reached;
+}
+
+// Holds constant every map-frame session of `previous` but the newest
+// options.active_sessions ones (0 holds none) and up to options.reached_sessions older ones
+// that `new_edges` reach. Sessions are indexed as in `sessions`.
+Status HoldOldSessions(const std::vector<std::string>& sessions, const MapState& previous,
+                       const std::vector<InterSessionEdge>& new_edges,
+                       const std::map<std::string, int>& index, const MergeOptions& options,
+                       PoseGraph* graph) {
+  auto outside = SessionsOutsideWindow(sessions, previous, options.active_sessions);
+  if (!outside.ok()) return outside.status();
+  const std::set<int> reached =
+      ReachedSessions(*outside, new_edges, index, options.reached_sessions);
+  for (int session : *outside) {
+    if (!reached.count(session)) EXOMAP_RETURN_IF_ERROR(graph->SetSessionConstant(session));
   }
   return Status::Ok();
 }
@@ -175,7 +215,7 @@ StatusOr<GraphOutcome> OptimiseMergedGraph(const std::vector<std::string>& sessi
   auto connectivity = FindConnectedSessions(n, SessionLinks(links), 0);
   if (!connectivity.ok()) return connectivity.status();
   EXOMAP_RETURN_IF_ERROR(AnchorParts(*connectivity, options.gauge, &graph));
-  EXOMAP_RETURN_IF_ERROR(HoldOldSessions(sessions, previous, options.active_sessions, &graph));
+  EXOMAP_RETURN_IF_ERROR(HoldOldSessions(sessions, previous, new_edges, index, options, &graph));
 
   GraphOutcome outcome;
   outcome.disconnected = connectivity->disconnected;

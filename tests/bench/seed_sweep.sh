@@ -108,7 +108,7 @@ run_one() {
   start_daemon "$run_dir"
   local exomap=("$BIN/exomap" --server "$DAEMON_ADDRESS") eval_args=() names=() anchors=()
   local anchor_id="" first_listed
-  first_listed=$(session_dirs "$scenario_dir" listed "$seed" | head -1)
+  first_listed=$(session_dirs "$scenario_dir" listed "$seed" | sed -n 1p)
   for dir in $(session_dirs "$scenario_dir" "$order" "$seed"); do
     names+=("$dir")
     "${exomap[@]}" upload "$scenario_dir/$dir" --wait >>"$run_dir/uploads.log" 2>&1 || true

@@ -141,6 +141,38 @@ TEST(MergeGraphTest, HeldWholeTheFirstWalkKeepsItsDrift) {
   EXPECT_LT(shift.rigid_m, 1e-9);
 }
 
+// Three walks: "first" drifted, "second" (merged after it, linked to it near the start) and
+// the new "third", which closes loops to "first" only. With a window of one session "first"
+// is outside it: held, unless reached_sessions lets the sessions the new edges reach move.
+StatusOr<GraphOutcome> MergeThirdWalk(int reached_sessions, TwoWalks* walks) {
+  walks->headers["third"] = walks->headers["second"];
+  walks->headers["third"].id = "third";
+  for (const Vertex& v : walks->headers["second"].vertices) {
+    walks->previous.poses[{"second", v.id}] = v.T_m_b;
+  }
+  walks->previous.sessions.push_back("second");
+  InterSessionEdge link = walks->closures.front();
+  walks->previous.inter_session_edges.push_back(link);
+  for (InterSessionEdge& e : walks->closures) e.to_session = "third";
+  MergeOptions options;
+  options.active_sessions = 1;
+  options.reached_sessions = reached_sessions;
+  return OptimiseMergedGraph({"first", "second", "third"}, walks->headers, walks->previous,
+                             walks->closures, options);
+}
+
+TEST(MergeGraphTest, ReachedSessionsOutsideTheWindowMoveOnlyWhenAllowed) {
+  const int64_t far_end = kVertices / 2;
+  TwoWalks held, reached;
+  StatusOr<GraphOutcome> without = MergeThirdWalk(0, &held);
+  StatusOr<GraphOutcome> with = MergeThirdWalk(1, &reached);
+  ASSERT_TRUE(without.ok() && with.ok());
+  ASSERT_TRUE(without->accepted && with->accepted) << without->reason << with->reason;
+  const double drift = held.ErrorOfFirst(held.previous.poses, far_end);
+  EXPECT_DOUBLE_EQ(held.ErrorOfFirst(without->poses, far_end), drift);
+  EXPECT_LT(reached.ErrorOfFirst(with->poses, far_end), 0.3 * drift);
+}
+
 TEST(MergeGraphTest, MapFrameShiftIsZeroBeforeAnyMergeAndFollowsTheAnchor) {
   EXPECT_EQ(MeasureMapFrameShift(MapState{}, MapState{}).anchor_m, 0.0);
   const TwoWalks walks;
