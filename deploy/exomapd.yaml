@@ -73,6 +73,17 @@ active_sessions: 3
 # prints the retries left. Default 3.
 automatic_retries: 3
 
+# How far one merge may move a session already in the map: its largest vertex move may be
+# max_translation_m plus translation_per_metre of the session's walked path (and likewise
+# for rotation). A merge that bends an earlier walk further is refused as implausible (wrong
+# edges), and retried by itself later. A disconnected part joining the map may move rigidly
+# by any amount; only what remains after the best rigid fit counts.
+merge_limits:
+  max_translation_m: 0.5
+  max_rotation_rad: 0.1
+  translation_per_metre: 0.02
+  rotation_rad_per_metre: 0.005
+
 # CPU priority of background work: merges, rollbacks and remerges, and the feature extraction
 # of uploads run this much nicer (Linux nice, 0-19) than the calls a controller waits for
 # (Localize, TrackSession, PlanPath), so that on a small machine a merge takes the cores only

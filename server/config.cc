@@ -95,6 +95,32 @@ core::Status ReadCalls(const YAML::Node& node, CallsConfig* calls) {
   return core::Status::Ok();
 }
 
+core::Status ReadMergeLimits(const YAML::Node& node, core::DisplacementLimits* limits) {
+  if (!node.IsMap()) return core::InvalidArgument("key 'merge_limits' must be a mapping");
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    const std::string full = "merge_limits." + key;
+    double* value = key == "max_translation_m"        ? &limits->max_translation
+                    : key == "max_rotation_rad"       ? &limits->max_rotation
+                    : key == "translation_per_metre"  ? &limits->translation_per_metre
+                    : key == "rotation_rad_per_metre" ? &limits->rotation_per_metre
+                                                      : nullptr;
+    if (value == nullptr) return core::InvalidArgument("unknown key '" + full + "'");
+    EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, value));
+  }
+  return core::Status::Ok();
+}
+
+core::Status ValidateMergeLimits(const core::DisplacementLimits& limits) {
+  if (!(limits.max_translation >= 0) || !(limits.max_rotation >= 0) ||
+      !(limits.translation_per_metre >= 0) || !(limits.rotation_per_metre >= 0)) {
+    return core::InvalidArgument(
+        "merge_limits.max_translation_m, max_rotation_rad, translation_per_metre and "
+        "rotation_rad_per_metre must be >= 0");
+  }
+  return core::Status::Ok();
+}
+
 core::Status ValidateCalls(const CallsConfig& calls) {
   if (calls.max_uploads < 1 || calls.max_uploads > 4096) {
     return core::InvalidArgument("calls.max_uploads must be 1 to 4096");
@@ -149,6 +175,10 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {  // yaml-cpp's message is "bad file: PATH", the path again
+    const bool exists = std::filesystem::exists(path);
+    return core::InvalidArgument("config " + path + ": " +
+                                 (exists ? "cannot be read" : "no such file"));
   } catch (const YAML::Exception& e) {
     return core::InvalidArgument("config " + path + ": " + e.what());
   }
@@ -169,6 +199,7 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "upload_limits") s = ReadLimits(v, &config->upload_limits);
     else if (key == "active_sessions") s = ReadScalar(v, key, &config->active_sessions);
     else if (key == "automatic_retries") s = ReadScalar(v, key, &config->automatic_retries);
+    else if (key == "merge_limits") s = ReadMergeLimits(v, &config->merge_limits);
     else if (key == "background_nice") s = ReadScalar(v, key, &config->background_nice);
     else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
     else if (key == "workers") s = ReadScalar(v, key, &config->workers);
@@ -231,6 +262,7 @@ core::Status ValidateConfig(const ServerConfig& config) {
     return core::InvalidArgument("log_level '" + config.log_level +
                                  "' must be one of trace, debug, info, warn, error");
   }
+  EXOMAP_RETURN_IF_ERROR(ValidateMergeLimits(config.merge_limits));
   EXOMAP_RETURN_IF_ERROR(ValidateCalls(config.calls));
   return ValidateSecurity(config);
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/common/status.h"
+#include "core/pose_graph/multi_session.h"
 #include "core/session/session_validation.h"
 
 namespace exomap::server {
@@ -46,6 +47,9 @@ struct ServerConfig {
   // Times a session refused by the merge's own checks is merged again by itself, each after
   // a later walk of the same places merged (core/pipeline/merge_retries.h); 0: never.
   int automatic_retries = 3;
+  // How far one merge may move sessions already in the map (key merge_limits); a merge that
+  // moves one further is refused, and retried later (automatic_retries).
+  core::DisplacementLimits merge_limits;
   // Nice value added to merges, administrative tasks and feature extraction of uploads, so
   // that Localize, TrackSession and PlanPath get the cores first (0: same priority).
   int background_nice = 10;

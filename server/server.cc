@@ -45,6 +45,7 @@ std::pair<core::merge::MergeOptions, core::pipeline::MapLayerOptions> PipelineOp
     const ServerConfig& config) {
   core::merge::MergeOptions merge;
   merge.active_sessions = config.active_sessions;
+  merge.displacement = config.merge_limits;
   merge.workers = config.workers;
   merge.features.workers = config.workers;
   core::pipeline::MapLayerOptions layers;

@@ -14,7 +14,9 @@ exomap_add_test(integration_localize_test SOURCES localize_test.cc map_truth.cc
 exomap_add_test(integration_cli_tools_test SOURCES cli_tools_test.cc LIBS ${daemon_test_libs})
 exomap_add_test(integration_localize_euroc_test SOURCES localize_euroc_test.cc map_truth.cc
   LIBS ${daemon_test_libs} DATA_TESTS *)
-foreach(t integration_daemon_test integration_crash_test integration_malformed_upload_test
+exomap_add_test(integration_merge_retries_test SOURCES merge_retries_test.cc
+  LIBS ${daemon_test_libs} exomap_sim)
+foreach(t integration_merge_retries_test integration_daemon_test integration_crash_test integration_malformed_upload_test
     integration_versions_test integration_planning_demo_test integration_localize_test
     integration_localize_euroc_test integration_cli_tools_test)
   add_dependencies(${t} exomapd exomap)

@@ -84,6 +84,32 @@ TEST(ConfigTest, BackgroundNiceIsReadAndKeptWithinLinuxNiceValues) {
   }
 }
 
+TEST(ConfigTest, RetriesAndMergeLimitsAreReadAndChecked) {
+  ServerConfig config;
+  EXPECT_EQ(config.automatic_retries, 3);
+  EXPECT_DOUBLE_EQ(config.merge_limits.max_translation, 0.5);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("retries", "automatic_retries: 0\nmerge_limits:\n"
+                                                  "  max_translation_m: 0.25\n"
+                                                  "  rotation_rad_per_metre: 0.01\n"),
+                             &config)
+                  .ok());
+  EXPECT_EQ(config.automatic_retries, 0);
+  EXPECT_DOUBLE_EQ(config.merge_limits.max_translation, 0.25);
+  EXPECT_DOUBLE_EQ(config.merge_limits.rotation_per_metre, 0.01);
+  EXPECT_DOUBLE_EQ(config.merge_limits.max_rotation, 0.1) << "keys not given keep their default";
+  EXPECT_TRUE(ValidateConfig(config).ok());
+  EXPECT_THAT(LoadConfigFile(WriteTemp("limitstypo", "merge_limits:\n  max_translation: 1\n"),
+                             &config)
+                  .message(),
+              HasSubstr("unknown key 'merge_limits.max_translation'"));
+  config = ServerConfig();
+  config.automatic_retries = -1;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("automatic_retries"));
+  config = ServerConfig();
+  config.merge_limits.translation_per_metre = -0.1;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("merge_limits"));
+}
+
 TEST(ConfigTest, TyposAndBadValuesAreErrorsNamingTheKey) {
   ServerConfig config;
   EXPECT_THAT(LoadConfigFile(WriteTemp("typo", "lisen: x\n"), &config).message(),
