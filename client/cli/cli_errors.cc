@@ -1,6 +1,8 @@
 #include "client/cli/cli_errors.h"
 
 #include <iostream>
+#include <regex>
+#include <vector>
 
 namespace exomap::client {
 namespace {
@@ -10,16 +12,131 @@ std::string& ServerAddress() {
   return address;
 }
 
-// "exomap sessions show": the program and the subcommands the parser had entered.
-std::string CommandPath(const CLI::App& app) {
-  std::string path = "exomap";
-  const CLI::App* at = &app;
-  while (true) {
-    const auto entered = at->get_subcommands();
-    if (entered.empty()) return path;
-    at = entered.front();
-    path += " " + at->get_name();
+// The subcommands the parser entered, outermost first: {exomap, sessions, show}.
+std::vector<CLI::App*> EnteredPath(CLI::App& app) {
+  std::vector<CLI::App*> path = {&app};
+  for (auto entered = app.get_subcommands(); !entered.empty();
+       entered = path.back()->get_subcommands()) {
+    path.push_back(entered.front());
   }
+  return path;
+}
+
+// "exomap sessions show": the program and the subcommands the parser had entered, down to
+// `last` when given.
+std::string CommandPath(CLI::App& app, const CLI::App* last = nullptr) {
+  std::string path = "exomap";
+  for (const CLI::App* at : EnteredPath(app)) {
+    if (at != &app) path += " " + at->get_name();
+    if (at == last) break;
+  }
+  return path;
+}
+
+// "list, show, delete, watch": the subcommands `app` offers.
+std::string SubcommandNames(CLI::App& app) {
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App* s) { return !s->get_name().empty(); })) {
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  return names;
+}
+
+// "--json" of "--json=1".
+std::string FlagName(const std::string& word) { return word.substr(0, word.find('=')); }
+
+// For "A subcommand is required": the subcommands there are, and the word typed instead of
+// one if any ("exomap versions show").
+std::string UnknownCommand(CLI::App& app) {
+  CLI::App& at = *EnteredPath(app).back();
+  const std::vector<std::string> left = at.remaining();
+  const std::string where = CommandPath(app);
+  if (left.empty()) return "`" + where + "` needs a command: " + SubcommandNames(at);
+  const std::string& word = left.front();
+  if (word.rfind('-', 0) == 0) {
+    return "`" + where + "` has no option " + FlagName(word) + " and needs a command: " +
+           SubcommandNames(at);
+  }
+  return "'" + word + "' is no command of `" + where + "`; the commands are: " +
+         SubcommandNames(at);
+}
+
+// For a flag of the last subcommand typed before it ("exomap --json sessions list"): where it
+// goes. Empty when no such flag was left over.
+std::string MisplacedFlag(CLI::App& app) {
+  const std::vector<CLI::App*> path = EnteredPath(app);
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    for (const std::string& word : path[i]->remaining()) {
+      const std::string flag = FlagName(word);
+      if (flag.rfind('-', 0) == 0 && path.back()->get_option_no_throw(flag) != nullptr) {
+        return flag + " belongs after the subcommand: `" + CommandPath(app) + " ... " + flag + "`";
+      }
+    }
+  }
+  return "";
+}
+
+// For CLI11's "The following arguments were not expected: x --clearance" (its words in reverse
+// order): the first word the command did not take, in command-line order. Empty when none.
+std::string UnexpectedWord(CLI::App& app) {
+  for (CLI::App* at : EnteredPath(app)) {
+    const std::vector<std::string> left = at->remaining();
+    if (left.empty()) continue;
+    const std::string& word = left.front();
+    const std::string where = CommandPath(app, at);
+    if (word.rfind('-', 0) == 0) return "`" + where + "` has no option " + FlagName(word);
+    return "`" + where + "` takes no argument '" + word + "'";
+  }
+  return "";
+}
+
+// What an option takes, after its type name ("INT" -> "a whole number").
+std::string WhatItTakes(const CLI::Option& option) {
+  const std::string type = option.get_type_name();
+  if (type == "UINT") return "a whole number ≥ 0";
+  if (type == "INT") return "a whole number";
+  if (type == "FLOAT") return "a number";
+  return type.empty() ? "another value" : type;
+}
+
+// For CLI11's "Could not convert: --vertex = x": what the option takes. Empty when the
+// message is not that or names no option of the command.
+std::string NotANumber(CLI::App& app, const std::string& message) {
+  const std::string prefix = "Could not convert: ";
+  const size_t equals = message.find(" = ");
+  if (message.rfind(prefix, 0) != 0 || equals == std::string::npos) return "";
+  const std::string name = message.substr(prefix.size(), equals - prefix.size());
+  const std::string value = message.substr(equals + 3);
+  for (CLI::App* at : EnteredPath(app)) {
+    if (const CLI::Option* option = at->get_option_no_throw(name)) {
+      return name + ": takes " + WhatItTakes(*option) + ", got '" + value + "'";
+    }
+  }
+  return "";
+}
+
+// For CLI11's "--server: 1 required TEXT missing" (a flag last on the line without its value).
+std::string MissingValue(const std::string& message) {
+  static const std::regex missing(R"(^(\S+): \d+ required \S+ missing$)");
+  std::smatch m;
+  if (!std::regex_match(message, m, missing)) return "";
+  return m[1].str() + " needs a value after it";
+}
+
+// A clearer line than CLI11's for the mistakes made most, or CLI11's own.
+std::string Explain(CLI::App& app, const CLI::ParseError& e) {
+  const std::string message = e.what();
+  std::string better;
+  if (message.rfind("A subcommand is required", 0) == 0) better = UnknownCommand(app);
+  if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    better = MisplacedFlag(app);
+    if (better.empty()) better = UnexpectedWord(app);
+  }
+  if (better.empty() && dynamic_cast<const CLI::ConversionError*>(&e)) {
+    better = NotANumber(app, message);
+  }
+  if (better.empty()) better = MissingValue(message);
+  return better.empty() ? message : better;
 }
 
 // CLI11 messages on one line.
@@ -54,7 +171,7 @@ int UsageError(const std::string& message) {
 
 int ExitOnParseError(CLI::App& app, const CLI::ParseError& e) {
   if (e.get_exit_code() == 0) return app.exit(e);  // --help, --help-all, --version
-  return UsageError(OneLine(e.what()) + " (see `" + CommandPath(app) + " --help`)");
+  return UsageError(OneLine(Explain(app, e)) + " (see `" + CommandPath(app) + " --help`)");
 }
 
 }  // namespace exomap::client

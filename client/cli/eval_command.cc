@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "client/cli/cli_checks.h"
 #include "core/change/change_detection.h"
 #include "core/eval/change_metrics.h"
 #include "core/eval/map_metrics.h"
@@ -337,8 +338,10 @@ void AddEvalCommands(CLI::App& app, std::function<int()>* action) {
   traj->add_option("--gt", args->gt, "ground-truth TUM file, one per --est")->required();
   traj->add_flag("--json", args->json, "print the result as JSON");
   traj->add_option("--max-dt", args->max_dt, "max time difference for matching, s")
+      ->check(PositiveNumber("seconds"))
       ->capture_default_str();
   traj->add_option("--segment", args->segment, "RPE segment length of ground-truth path, m")
+      ->check(PositiveNumber("metres"))
       ->capture_default_str();
   traj->add_option("--align", args->align, "alignment: se3, sim3 or none")
       ->check(CLI::IsMember({"se3", "sim3", "none"}))

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include "client/cli/cli_checks.h"
 #include "client/cli/cli_errors.h"
 #include "client/cli/navigation_commands.h"
 #include "client/exomap_client.h"
@@ -68,10 +69,11 @@ void AddExportElevationCommand(CLI::App& export_command, const Connection* serve
   auto* cmd = export_command.add_subcommand(
       "elevation", "The elevation map as Nav2 map files (PGM + YAML) and a PNG");
   cmd->add_option("DIR", args->dir, "output directory (created)")->required();
-  cmd->add_option("--version", args->version, "map version (default: head)");
+  cmd->add_option("--version", args->version, "map version (0: head)")
+      ->check(VersionNumber("the head"));
   cmd->add_option("--threshold", args->threshold,
                   "traversability at or above which a cell is free in the PGM")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(NumberIn(0.0, 1.0))
       ->capture_default_str();
   cmd->callback([args, server, action] {
     *action = [args, server] { return RunExportElevation(*args, *server); };

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 
+#include "client/cli/cli_checks.h"
 #include "client/cli/cli_errors.h"
 #include "client/cli/export_graph_command.h"
 #include "client/exomap_client.h"
@@ -129,9 +130,8 @@ core::Status WriteGraphFile(const std::string& file, const std::vector<GraphSess
 }
 
 int RunExportGraph(const ExportGraphArgs& args, const Connection& server) {
-  if (std::filesystem::is_directory(args.file)) {
-    return UsageError(args.file + " is a directory; give the file to write, e.g. " + args.file +
-                      "/map.g2o");
+  if (const std::string problem = OutputFileProblem(args.file, "map.g2o"); !problem.empty()) {
+    return UsageError(problem);
   }
   ExomapClient client(server);
   auto graph = FetchHeadGraph(client);

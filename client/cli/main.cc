@@ -11,6 +11,7 @@
 
 #include "client/bundle/bundle.h"
 #include "client/bundle/synthetic_bundle.h"
+#include "client/cli/cli_checks.h"
 #include "client/cli/cli_errors.h"
 #include "client/cli/connection_flags.h"
 #include "client/cli/eval_command.h"
@@ -115,6 +116,9 @@ int DeleteSession(const Options& o) {
 }
 
 int ExportPoses(const Options& o) {
+  if (const std::string problem = OutputFileProblem(o.file, "poses.txt"); !problem.empty()) {
+    return UsageError(problem);
+  }
   ExomapClient client(o.server);
   auto trajectory = client.GetTrajectory(o.id);
   if (!trajectory.ok()) return Fail(trajectory.status());
@@ -218,7 +222,7 @@ int main(int argc, char** argv) {
   bundle->require_subcommand(1);
   auto* generate = bundle->add_subcommand("generate", "Write a small synthetic test session");
   generate->add_option("DIR", o.dir, "output directory")->required();
-  generate->add_option("--keyframes", o.keyframes, "number of keyframes")->check(CLI::Range(1, 1000));
+  generate->add_option("--keyframes", o.keyframes, "number of keyframes")->check(WholeNumberIn(1, 1000));
   generate->add_option("--seed", o.seed,
                        "random seed: the same seed writes the same bundle, session id included "
                        "(without it each run writes a new session id)")

@@ -7,26 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "client/cli/cli_errors.h"
+#include "client/cli/cli_checks.h"
 #include "client/cli/session_output.h"
 #include "client/exomap_client.h"
 #include "core/io/ply.h"
 
 namespace exomap::client {
 namespace {
-
-// Checks a map version argument: a whole number >= 0; `zero` says what 0 means. The message
-// CLI11 prints is "--to: takes a map version number ≥ 0 (0: the empty map), got '-1'".
-CLI::Validator VersionNumber(const std::string& zero) {
-  return CLI::Validator(
-      [zero](std::string& text) -> std::string {
-        if (!text.empty() && text.size() <= 18 &&
-            text.find_first_not_of("0123456789") == std::string::npos) {
-          return "";
-        }
-        return "takes a map version number ≥ 0 (0: " + zero + "), got '" + text + "'";
-      },
-      "", "VersionNumber");
-}
 
 struct VersionArgs {
   bool json = false;
@@ -157,12 +144,11 @@ int Changes(ExomapClient& client, const VersionArgs& a) {
   return 0;
 }
 
-// Exit status 2 when FILE is a directory: the export needs a file name.
+// Exit status 2 when FILE is a directory or in a folder that does not exist.
 int Export(ExomapClient& client, const VersionArgs& a, MapExportFormat format) {
-  if (std::filesystem::is_directory(a.path)) {
-    const char* name = format == MapExportFormat::kOctomapBt ? "map.bt" : "map.ply";
-    return UsageError(a.path + " is a directory; give the file to write, e.g. " +
-                      (std::filesystem::path(a.path) / name).string());
+  const char* name = format == MapExportFormat::kOctomapBt ? "map.bt" : "map.ply";
+  if (const std::string problem = OutputFileProblem(a.path, name); !problem.empty()) {
+    return UsageError(problem);
   }
   auto exported = client.ExportMap(format, a.path, a.version);
   if (!exported.ok()) return Fail(exported.status());

@@ -91,13 +91,74 @@ TEST_F(CliUsageTest, UsageErrorsExitWithTwoAndOneLineSayingWhatToType) {
       {"exomap", {"export", "cloud", out_dir},
        out_dir + " is a directory; give the file to write, e.g. " + out_dir + "/map.ply"},
       // CLI11's own errors, on one line with the subcommand's --help.
-      {"exomap", {}, "A subcommand is required (see `exomap --help`)"},
+      {"exomap", {}, "`exomap` needs a command: eval, plan, localize, upload, sessions, bundle, "
+                     "export, versions, rollback, changes, vocabulary, health (see `exomap --help`)"},
+      {"exomap", {"--server", "127.0.0.1:1", "bogus", "health"},
+       "`exomap` takes no argument 'bogus' (see `exomap health --help`)"},
       {"exomap", {"bundle", "generate"}, "DIR is required (see `exomap bundle generate --help`)"},
       {"exomap", {"bundle", "generate", "x", "--keyframes", "99999999999999999999"},
-       "(see `exomap bundle generate --help`)"},
+       "--keyframes: takes a whole number 1-1000, got '99999999999999999999' (see `exomap "
+       "bundle generate --help`)"},
       {"exomap", {"eval", "trajectory", "--est", "a", "--gt", "b", "--max-dt", "soon"},
-       "(see `exomap eval trajectory --help`)"},
-      {"exomap", {"health", "--bogus"}, "(see `exomap health --help`)"},
+       "--max-dt: takes a number > 0 (seconds), got 'soon' (see `exomap eval trajectory "
+       "--help`)"},
+      {"exomap", {"health", "--bogus"},
+       "`exomap health` has no option --bogus (see `exomap health --help`)"},
+      // Unknown commands name the word and the commands there are.
+      {"exomap", {"frobnicate"},
+       "'frobnicate' is no command of `exomap`; the commands are: eval, plan, localize, upload, "
+       "sessions, bundle, export, versions, rollback, changes, vocabulary, health (see `exomap "
+       "--help`)"},
+      {"exomap", {"versions", "show", "1"},
+       "'show' is no command of `exomap versions`; the commands are: list (see `exomap versions "
+       "--help`)"},
+      {"exomap", {"-x"}, "`exomap` has no option -x and needs a command: eval, plan,"},
+      {"exomap", {"sessions"}, "`exomap sessions` needs a command: list, show, delete, watch"},
+      {"exomap", {"export"}, "`exomap export` needs a command: poses,"},
+      // Missing arguments.
+      {"exomap", {"sessions", "show"}, "ID is required (see `exomap sessions show --help`)"},
+      {"exomap", {"upload"}, "DIR is required (see `exomap upload --help`)"},
+      {"exomap", {"upload", out_dir + "/missing"},
+       "DIR: Directory does not exist: " + out_dir + "/missing"},
+      {"exomap", {"export", "poses", "p.txt"}, "--session is required"},
+      {"exomap", {"rollback"}, "--to is required (see `exomap rollback --help`)"},
+      {"exomap", {"health", "--server"}, "--server needs a value after it (see `exomap health"},
+      // Flags in the wrong place, or of another command.
+      {"exomap", {"--json", "sessions", "list"},
+       "--json belongs after the subcommand: `exomap sessions list ... --json` (see `exomap "
+       "sessions list --help`)"},
+      {"exomap", {"--wait", "upload", out_dir},
+       "--wait belongs after the subcommand: `exomap upload ... --wait`"},
+      {"exomap", {"health", "--json"}, "`exomap health` has no option --json"},
+      {"exomap", {"health", "extra"}, "`exomap health` takes no argument 'extra'"},
+      {"exomap", {"plan", "--from", "0,0", "--to", "1,2", "--clearance", "1"},
+       "`exomap plan` has no option --clearance"},
+      // Bad numbers.
+      {"exomap", {"rollback", "--to", "1.5"}, "--to: takes a map version number ≥ 0"},
+      {"exomap", {"localize", "--bundle", out_dir, "--vertex", "x"},
+       "--vertex: takes a whole number, got 'x' (see `exomap localize --help`)"},
+      {"exomap", {"bundle", "generate", "x", "--seed", "-1"},
+       "--seed: takes a whole number ≥ 0, got '-1'"},
+      {"exomap", {"bundle", "generate", "x", "--keyframes", "0"},
+       "--keyframes: takes a whole number 1-1000, got '0'"},
+      {"exomap", {"export", "elevation", out_dir, "--version", "-1"},
+       "--version: takes a map version number ≥ 0 (0: the head), got '-1'"},
+      {"exomap", {"export", "elevation", out_dir, "--threshold", "2"},
+       "--threshold: takes a number from 0 to 1, got '2'"},
+      {"exomap", {"eval", "trajectory", "--est", "a", "--gt", "b", "--segment", "0"},
+       "--segment: takes a number > 0 (metres), got '0'"},
+      // Connection flags that cannot work.
+      {"exomap", {"--server", "127.0.0.1:65536", "health"}, "--server takes HOST:PORT"},
+      {"exomap", {"health", "--tls-key", "k.pem"}, "--tls-cert and --tls-key must be given together"},
+      // Export files in a folder that does not exist (checked before any call).
+      {"exomap", {"export", "graph", out_dir + "/no/map.g2o"},
+       "cannot write " + out_dir + "/no/map.g2o: there is no folder " + out_dir + "/no"},
+      {"exomap", {"export", "poses", "--session", "x", out_dir + "/no/p.txt"},
+       "there is no folder " + out_dir + "/no"},
+      // exomapd: a config file that is not there, named once.
+      {"exomapd", {"--config", out_dir + "/none.yaml"},
+       "exomapd: config " + out_dir + "/none.yaml: no such file\n"},
+      {"exomapd", {"--listen"}, "(see `exomapd --help`)"},
   };
   for (const UsageCase& c : cases) {
     std::string line = c.binary;
