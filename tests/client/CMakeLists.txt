@@ -8,3 +8,7 @@ exomap_add_test(eval_command_test SOURCES cli/eval_command_test.cc
 exomap_add_test(cli_usage_test SOURCES cli/cli_usage_test.cc LIBS exomap_test_daemon)
 target_compile_definitions(cli_usage_test PRIVATE EXOMAP_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_usage_test exomap exomapd)
+# The real exomap against a real exomapd on a loopback port.
+exomap_add_test(cli_daemon_test SOURCES cli/cli_daemon_test.cc LIBS exomap_test_daemon
+  nlohmann_json::nlohmann_json)
+add_dependencies(cli_daemon_test exomap exomapd)
