@@ -329,6 +329,17 @@ RegistrationResult Register(const ImageFeatures& query, const PinholeCamera& que
                 "too few inliers after refinement: " + std::to_string(d.inliers) + " (need " +
                     std::to_string(options.min_inliers) + ")");
   }
+  // The refinement keeps its first round when re-selecting inliers finds too few; that
+  // round can start from a bad PnP pose and settle with most of its "inliers" tens of
+  // pixels off (accepted 1-2 m / 20-40 degrees wrong on simulated pairs). Count them again.
+  const int fitting = static_cast<int>(
+      InliersOf(in, query_camera, T, options.ransac_threshold_px).size());
+  if (fitting < options.min_inliers) {
+    return Fail(r, RegistrationFailure::kTooFewInliers,
+                "the refined pose fits only " + std::to_string(fitting) + " of its " +
+                    std::to_string(d.inliers) + " inliers (need " +
+                    std::to_string(options.min_inliers) + ")");
+  }
   r.inliers = d.inliers;
   r.T_candidate_query = T;
   r.covariance_camera = CalibratedCovariance(*refined, options);

@@ -16,3 +16,5 @@ exomap_add_benchmark(change_tables_bench SOURCES change_tables_bench.cc LIBS exo
 exomap_add_benchmark(navigation_bench SOURCES navigation_bench.cc LIBS exomap_server exomap_client)
 exomap_add_benchmark(localize_bench SOURCES localize_bench.cc ../integration/map_truth.cc
   LIBS exomap_client exomap_storage CLI11::CLI11 nlohmann_json::nlohmann_json)
+exomap_add_benchmark(covariance_bench SOURCES covariance_bench.cc
+  LIBS exomap_core exomap_storage exomap_client exomap_sim nlohmann_json::nlohmann_json)
