@@ -36,7 +36,8 @@ std::string CommandPath(CLI::App& app, const CLI::App* last = nullptr) {
 // "list, show, delete, watch": the subcommands `app` offers.
 std::string SubcommandNames(CLI::App& app) {
   std::string names;
-  for (const CLI::App* sub : app.get_subcommands([](CLI::App* s) { return !s->get_name().empty(); })) {
+  for (const CLI::App* sub :
+       app.get_subcommands([](CLI::App* s) { return !s->get_name().empty(); })) {
     names += (names.empty() ? "" : ", ") + sub->get_name();
   }
   return names;
@@ -54,11 +55,11 @@ std::string UnknownCommand(CLI::App& app) {
   if (left.empty()) return "`" + where + "` needs a command: " + SubcommandNames(at);
   const std::string& word = left.front();
   if (word.rfind('-', 0) == 0) {
-    return "`" + where + "` has no option " + FlagName(word) + " and needs a command: " +
-           SubcommandNames(at);
+    return "`" + where + "` has no option " + FlagName(word) +
+           " and needs a command: " + SubcommandNames(at);
   }
-  return "'" + word + "' is no command of `" + where + "`; the commands are: " +
-         SubcommandNames(at);
+  return "'" + word + "' is no command of `" + where +
+         "`; the commands are: " + SubcommandNames(at);
 }
 
 // For a flag of the last subcommand typed before it ("exomap --json sessions list"): where it
@@ -155,7 +156,8 @@ void SetServerAddressForErrors(const std::string& address) { ServerAddress() = a
 std::string ErrorLine(const core::Status& status) {
   const bool from_daemon = status.message().rfind("exomapd is shutting down", 0) == 0;
   if (status.code() != core::StatusCode::kUnavailable || from_daemon) return status.ToString();
-  return std::string(core::StatusCodeName(status.code())) + ": cannot reach exomapd at " + ServerAddress() +
+  return std::string(core::StatusCodeName(status.code())) + ": cannot reach exomapd at " +
+         ServerAddress() +
          " (is it running? start it with `exomapd --store FILE`, or pass --server HOST:PORT)";
 }
 

@@ -70,9 +70,10 @@ constexpr std::string_view kBinaryHeader = "# Octomap OcTree binary file";
 // The header liboctomap's writeBinaryConst writes before a tree's data (which it follows
 // with a " done." line on stderr).
 void WriteBinaryOctreeHeader(const octomap::OcTree& tree, std::ostream& out) {
-  out << kBinaryHeader << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
-      << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres "
-      << tree.getResolution() << "\ndata\n";
+  out << kBinaryHeader
+      << "\n# (feel free to add / change comments, but leave the first line as it is!)\n#\n"
+      << "id " << tree.getTreeType() << "\nsize " << tree.size() << "\nres " << tree.getResolution()
+      << "\ndata\n";
 }
 
 struct OctreeHeader {

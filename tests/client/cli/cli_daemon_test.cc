@@ -16,8 +16,8 @@
 namespace exomap::testing {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
+using ::testing::HasSubstr;
 
 class CliDaemonTest : public ::testing::Test {
  protected:
@@ -38,7 +38,8 @@ class CliDaemonTest : public ::testing::Test {
   // vertex_times.csv, which a bundle may lack (docs/formats.md: every timestamp is then 0).
   std::string Bundle(const std::string& name, bool keep_times = true) {
     const std::filesystem::path dir = dir_.path() / name;
-    CommandResult gen = RunBinary("exomap", {"bundle", "generate", dir.string(), "--keyframes", "5"});
+    CommandResult gen =
+        RunBinary("exomap", {"bundle", "generate", dir.string(), "--keyframes", "5"});
     EXPECT_EQ(gen.exit_code, 0) << gen.err;
     if (!keep_times) std::filesystem::remove(dir / "vertex_times.csv");
     return dir.string();
@@ -80,8 +81,8 @@ TEST_F(CliDaemonTest, PosesOfASessionWithoutTimestampsAreAcceptedByEvalTrajector
   ASSERT_EQ(Cli({"export", "poses", "--session", id, second}).exit_code, 0);
 
   // Two exports of one session match pose for pose (t = 0 for all once made eval refuse them).
-  CommandResult eval = RunBinary("exomap", {"eval", "trajectory", "--est", first, "--gt", second,
-                                            "--json"});
+  CommandResult eval =
+      RunBinary("exomap", {"eval", "trajectory", "--est", first, "--gt", second, "--json"});
   ASSERT_EQ(eval.exit_code, 0) << eval.err;
   const json report = json::parse(eval.out);
   EXPECT_EQ(report["pairs"], 5) << eval.out;
@@ -128,8 +129,9 @@ TEST_F(CliDaemonTest, TheDaemonLogHoldsOnlyLogLinesAfterChangesAndExports) {
     EXPECT_EQ(r.err, "") << args[0];
   }
   // Reading the .bt back prints nothing either.
-  CommandResult eval = RunBinary("exomap", {"eval", "map", "--map", (dir_.path() / "map.bt").string(),
-                                            "--gt", (dir_.path() / "map.ply").string()});
+  CommandResult eval =
+      RunBinary("exomap", {"eval", "map", "--map", (dir_.path() / "map.bt").string(), "--gt",
+                           (dir_.path() / "map.ply").string()});
   EXPECT_EQ(eval.exit_code, 0) << eval.err;
   EXPECT_EQ(eval.err, "");
 
