@@ -11,6 +11,9 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(EXOMAP_BUILD_TESTS "Build the test suite and benchmarks" ON)
+# Fuzzing (fuzz/, docs/fuzzing.md): with clang, builds only the libFuzzer targets and the
+# parser sources they need, under ASan and UBSan; use a build dir of its own (deploy/fuzz.sh).
+option(EXOMAP_FUZZ "Build only the libFuzzer targets (clang; its own build dir)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -35,6 +38,11 @@ target_link_libraries(exomap_ompl INTERFACE ${OMPL_LIBRARIES})
 
 # Includes are written from the repository root: #include "core/session/session.h".
 include_directories(${CMAKE_SOURCE_DIR})
+
+if(EXOMAP_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
 add_subdirectory(proto)
 add_subdirectory(core)
