@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package that exomap's build, tests and benchmarks need.
 # Idempotent: does nothing (and needs no network) when everything is already installed.
+# --fuzz also installs what deploy/fuzz.sh builds with: clang and its libFuzzer/ASan/UBSan
+# runtimes (libclang-rt-14-dev ships libclang_rt.fuzzer).
 set -euo pipefail
 
 PACKAGES=(
@@ -27,6 +29,10 @@ PACKAGES=(
   # (pip install --no-build-isolation ./client/python, into a venv in its test) needs these
   python3-yaml python3-setuptools python3-wheel python3-pip python3-venv
 )
+
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
 
 # The importer tests' fixture generator (tests/import/fixtures, npm packages) needs node and
 # npm; any install of them will do (a NodeSource nodejs provides npm itself and conflicts

@@ -14,12 +14,26 @@
 
 namespace {
 
-// A folder of this process under $TMPDIR (or /tmp), made once and reused by every input.
+// The scratch folder's path as plain bytes, so that the exit handler that removes it does not
+// depend on the order in which static objects are destroyed.
+char scratch_path[4096];
+
+// A folder of this process, made once and reused by every input: under /dev/shm when there
+// is one (a bundle is some 15 files, written per input: 8x the executions of a disk), else
+// under $TMPDIR or /tmp.
 const std::filesystem::path& ScratchDir() {
   static const std::filesystem::path dir = [] {
-    std::filesystem::path base = std::filesystem::temp_directory_path();
+    std::error_code ec;
+    std::filesystem::path base = std::filesystem::is_directory("/dev/shm", ec) && access("/dev/shm", W_OK) == 0
+                                     ? std::filesystem::path("/dev/shm")
+                                     : std::filesystem::temp_directory_path();
     std::string pattern = (base / "exomap-fuzz-bundle-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) std::abort();
+    if (mkdtemp(pattern.data()) == nullptr || pattern.size() >= sizeof(scratch_path)) std::abort();
+    pattern.copy(scratch_path, sizeof(scratch_path) - 1);
+    std::atexit([] {
+      std::error_code ignored;
+      std::filesystem::remove_all(scratch_path, ignored);
+    });
     return std::filesystem::path(pattern);
   }();
   return dir;

@@ -3,6 +3,8 @@
 // through convert::FromProto, NormalizedSessionId and ValidateSessionHeader with the
 // default upload limits; a keyframe through FromProto and ValidateKeyframe against the
 // camera of fuzz_seeds' sessions (a stream's keyframes are checked against its header's).
+#include <google/protobuf/stubs/logging.h>
+
 #include <cstdint>
 
 #include "client/bundle/synthetic_bundle.h"
@@ -22,6 +24,12 @@ const exomap::core::CameraCalibration& SeedCamera() {
 }
 
 }  // namespace
+
+// Silences protobuf's log of every string field that is not UTF-8 (the parse still fails).
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  google::protobuf::SetLogHandler(nullptr);
+  return 0;
+}
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace exomap;
