@@ -145,7 +145,10 @@ int main(int argc, char** argv) {
   const auto tree = TinyTree();
   auto voc = core::recognition::Vocabulary::FromTree(tree);
   Check(voc.ok(), "the seed vocabulary tree is refused: " + voc.status().ToString());
-  if (voc.ok()) Write(out / "vocabulary", "tiny", voc->Serialize());
+  if (voc.ok()) {  // without its CRC trailer: fuzz_vocabulary appends one that matches
+    const std::string blob = voc->Serialize();
+    Write(out / "vocabulary", "tiny", blob.substr(0, blob.size() - 4));
+  }
   const std::string yaml = TinyDbow2Yaml(tree);
   Check(core::recognition::ParseDbow2YamlVocabulary(yaml).ok(), "the DBoW2 YAML seed does not parse");
   Write(out / "dbow2_yaml", "tiny", yaml);
