@@ -124,6 +124,15 @@ std::string MissingValue(const std::string& message) {
   return m[1].str() + " needs a value after it";
 }
 
+// CLI11 messages on one line.
+std::string OneLine(std::string text) {
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at)) {
+    text.replace(at, 1, "; ");
+  }
+  return text;
+}
+
 // A clearer line than CLI11's for the mistakes made most, or CLI11's own.
 std::string Explain(CLI::App& app, const CLI::ParseError& e) {
   const std::string message = e.what();
@@ -137,16 +146,34 @@ std::string Explain(CLI::App& app, const CLI::ParseError& e) {
     better = NotANumber(app, message);
   }
   if (better.empty()) better = MissingValue(message);
-  return better.empty() ? message : better;
+  return better.empty() ? OneLine(message) : better;
 }
 
-// CLI11 messages on one line.
-std::string OneLine(std::string text) {
-  while (!text.empty() && text.back() == '\n') text.pop_back();
-  for (size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at)) {
-    text.replace(at, 1, "; ");
-  }
-  return text;
+// `text` as one line a terminal shows as written: control bytes (newlines, ANSI escapes, DEL)
+// as \xHH, other bytes kept (UTF-8 stays readable), and at most about 1 KiB: a longer line
+// keeps its start and its end around "...(N bytes omitted)...". Command lines and files
+// hold what anyone typed or named, e.g. a 100 KB word or a path with an escape sequence.
+std::string SafeLine(const std::string& text) {
+  constexpr size_t kKeep = 480;  // bytes kept at each end of a long line
+  auto escaped = [](const std::string& part) {
+    std::string out;
+    for (unsigned char c : part) {
+      if (c >= 0x20 && c != 0x7f) {
+        out.push_back(static_cast<char>(c));
+      } else {
+        static const char* kHex = "0123456789abcdef";
+        out += std::string("\\x") + kHex[c >> 4] + kHex[c & 15];
+      }
+    }
+    return out;
+  };
+  if (text.size() <= 2 * kKeep + 64) return escaped(text);
+  auto is_continuation = [&](size_t at) { return (text[at] & 0xc0) == 0x80; };
+  size_t head = kKeep, tail = text.size() - kKeep;
+  while (head > 0 && is_continuation(head)) --head;  // cut between characters
+  while (tail < text.size() && is_continuation(tail)) ++tail;
+  return escaped(text.substr(0, head)) + "...(" + std::to_string(tail - head) +
+         " bytes omitted)..." + escaped(text.substr(tail));
 }
 
 }  // namespace
@@ -162,18 +189,18 @@ std::string ErrorLine(const core::Status& status) {
 }
 
 int Fail(const core::Status& status) {
-  std::cerr << "exomap: " << ErrorLine(status) << "\n";
+  std::cerr << "exomap: " << SafeLine(ErrorLine(status)) << "\n";
   return 1;
 }
 
 int UsageError(const std::string& message) {
-  std::cerr << "exomap: " << message << "\n";
+  std::cerr << "exomap: " << SafeLine(message) << "\n";
   return 2;
 }
 
 int ExitOnParseError(CLI::App& app, const CLI::ParseError& e) {
   if (e.get_exit_code() == 0) return app.exit(e);  // --help, --help-all, --version
-  return UsageError(OneLine(Explain(app, e)) + " (see `" + CommandPath(app) + " --help`)");
+  return UsageError(Explain(app, e) + " (see `" + CommandPath(app) + " --help`)");
 }
 
 }  // namespace exomap::client

@@ -19,7 +19,9 @@ void SetServerAddressForErrors(const std::string& address);
 // address and how to start exomapd, instead of gRPC's "failed to connect to all addresses".
 std::string ErrorLine(const core::Status& status);
 
-// Prints "exomap: " + ErrorLine(status) on stderr; returns the exit status 1.
+// Prints "exomap: " + ErrorLine(status) on stderr; returns the exit status 1. Control bytes
+// are written as \xHH and a line longer than about 1 KiB loses its middle, so what a user
+// typed or a file is named cannot break the line or the terminal (also for UsageError).
 int Fail(const core::Status& status);
 
 // Prints a usage error as one line on stderr, "exomap: <message>"; returns the exit status 2.

@@ -159,13 +159,20 @@ TEST_F(CliUsageTest, UsageErrorsExitWithTwoAndOneLineSayingWhatToType) {
       {"exomapd", {"--config", out_dir + "/none.yaml"},
        "exomapd: config " + out_dir + "/none.yaml: no such file\n"},
       {"exomapd", {"--listen"}, "(see `exomapd --help`)"},
+      // What was typed is echoed as one line a terminal shows as written, and bounded.
+      {"exomap", {"bad\x1b[31mword"}, "'bad\\x1b[31mword' is no command of `exomap`"},
+      {"exomap", {"two\nlines"}, "'two\\x0alines' is no command of `exomap`"},
+      {"exomap", {"health", std::string(100000, 'w')},
+       "`exomap health` takes no argument 'wwww"},
   };
   for (const UsageCase& c : cases) {
     std::string line = c.binary;
     for (const std::string& a : c.args) line += " " + a;
+    if (line.size() > 200) line = line.substr(0, 200) + "...";
     CommandResult r = RunBinary(c.binary, c.args);
     EXPECT_EQ(r.exit_code, 2) << line << "\n" << r.err;
     EXPECT_EQ(Lines(r.err), 1u) << line << "\n" << r.err;
+    EXPECT_LT(r.err.size(), 1200u) << line;  // a 100 KB word is cut in the middle
     EXPECT_THAT(r.err, HasSubstr(c.hint)) << line;
     EXPECT_EQ(r.err.rfind(c.binary + ": ", 0), 0u) << line << "\n" << r.err;
   }
