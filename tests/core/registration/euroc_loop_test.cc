@@ -127,7 +127,8 @@ TEST(EurocLoopTest, RecoversRelativeBodyPoseOfRealLoopClosures) {
     EXPECT_LT(dt, 0.03);
     EXPECT_LT(dr, 1.0);
     // Consistency of the covariance with the actual error (chi^2 of 6 dof: ~6 when honest),
-    // with depth taken as exact and with SGBM disparity noise of 0.5 px.
+    // with the calibrated pixel noise (depth exact) and with SGBM disparity noise of 0.5 px
+    // added (docs/benchmarks.md, "Registration covariance").
     RegistrationOptions with_depth_noise;
     with_depth_noise.depth_stddev_coefficient = StereoDepthStddevCoefficient(*rect, 0.5);
     const RegistrationResult rd =
@@ -138,7 +139,8 @@ TEST(EurocLoopTest, RecoversRelativeBodyPoseOfRealLoopClosures) {
     Eigen::Matrix<double, 6, 1> delta;
     delta << e.translation(), aa.axis() * aa.angle();
     std::printf(
-        "  chi2 of the error: %.0f (pixel noise only), %.1f (with depth noise, sd %.1f mm)\n",
+        "  chi2 of the error: %.0f (calibrated pixel noise), %.1f (with depth noise too, sd "
+        "%.1f mm)\n",
         delta.dot(r.covariance_base.inverse() * delta),
         delta.dot(rd.covariance_base.inverse() * delta),
         1000 * std::sqrt(rd.covariance_base.topLeftCorner<3, 3>().trace()));
