@@ -183,6 +183,8 @@ StatusOr<std::vector<Eigen::Vector3d>> ParseAscii(const std::string& bytes, cons
   std::istringstream in(bytes.substr(h.data_offset));
   const size_t ix = FieldNamed(h, "x").offset, iy = FieldNamed(h, "y").offset, iz = FieldNamed(h, "z").offset;
   std::vector<Eigen::Vector3d> points;
+  // With no points, COUNT is bounded by nothing the file holds: allocate nothing for it.
+  if (h.points == 0) return points;
   points.reserve(h.points);
   std::vector<double> values(h.values_per_point);
   for (int64_t i = 0; i < h.points; ++i) {

@@ -131,5 +131,16 @@ TEST(PcdTest, ReadsTheRealCompressedScans) {
   EXPECT_LT(box.max().z() - box.min().z(), 200.0);
 }
 
+// Found by fuzz_pcd (docs/fuzzing.md): an ascii header with POINTS 0 and a huge COUNT made the
+// parser allocate COUNT doubles (1.6 GB here) for the values of a point it never reads.
+TEST(PcdTest, ZeroPointsWithHugeCountAllocatesNothing) {
+  const std::string bytes =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 200000000\nWIDTH 0\n"
+      "HEIGHT 1\nPOINTS 0\nDATA ascii\n";
+  const auto cloud = ParsePcd(bytes, "mem");
+  ASSERT_TRUE(cloud.ok()) << cloud.status().ToString();
+  EXPECT_TRUE(cloud->empty());
+}
+
 }  // namespace
 }  // namespace exomap::core
