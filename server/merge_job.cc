@@ -205,11 +205,12 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
   spdlog::info(
       "session {} {} into map version {}: {} keyframes, {} candidates, {}/{} registrations "
       "accepted ({}), {} inter-session edges, registration {:.2f} s, loops {:.2f} s, "
-      "optimisation {:.3f} s, total {:.2f} s",
+      "optimisation {:.3f} s, total {:.2f} s; map frame's anchor moved {:.4f} m, first session "
+      "{:.4f} m",
       session_id, core::SessionStateName(state), version, d.keyframes, d.candidates_queried,
       d.registrations_accepted, d.registrations_attempted, FailureCounts(d.registration_failures),
       d.edges_added, d.seconds.registration, d.seconds.loop_registration, d.seconds.pose_graph,
-      d.seconds.total);
+      d.seconds.total, d.anchor_shift_m, d.map_frame_shift_m);
   MergeProgressEvent done = Event(session_id, "done", 1);
   done.state = state;
   done.reason = reason;

@@ -70,8 +70,14 @@ StatusOr<std::optional<MergeOutcome>> MergePipeline::RunStages(
   }
   if (cancelled) return stop;
 
+  // The merger ends with "done"; here the layers still follow, and the daemon says "done"
+  // once the version is committed, so a watcher never sees done followed by more stages.
+  const merge::ProgressCallback merge_progress = [&progress](const std::string& stage,
+                                                             double fraction) {
+    if (progress && stage != "done") progress(stage, fraction);
+  };
   StatusOr<merge::MergeResult> result =
-      merger_.Merge(*store_, head_, session_id, options_, progress);
+      merger_.Merge(*store_, head_, session_id, options_, merge_progress);
   if (!result.ok()) return result.status();
   if (cancelled) return stop;
   if (!result->accepted) {

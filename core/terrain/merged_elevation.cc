@@ -161,17 +161,22 @@ GridWindow WindowOf(const LatticeRange& range, const GridGeometry& grid) {
 }
 
 // The elevation of a cell from its kept points: their mean, or their top when they rise
-// more than obstacle_height from their lowest point. Such a cell holds a vertical face
-// standing on its ground (a wall, a chair's side, what is left of a removed box), and the
-// mean of its floor and face points would put anywhere from the floor to the top: a mean
-// just under obstacle_height is no obstacle but a step that closes every cell within a
-// stride (a walked path beside a chair, a corridor where a box stood). Its top makes it
-// the obstacle it is; cells with less extent (floors, steps, ramps) keep the paper's mean.
+// more than obstacle_height from their lowest point and their mean stands max_step or more
+// above it (to within a millimetre, float rounding). Such a cell holds a vertical face standing on its ground (a wall, a
+// chair's side, what is left of a removed box), and the mean of its floor and face points
+// can land just under obstacle_height: no obstacle but a step too high to take, which
+// closes every cell within a stride (a walked path beside a chair, a corridor where a box
+// stood). Its top makes it the obstacle it is. A face cell whose mean stays a step the
+// body can take keeps it (so passages beside walls keep their width), as do floors, steps
+// and ramps: the paper's mean.
 float CellElevation(double sum, int64_t count, float lowest, float highest,
                     const TerrainOptions& options) {
   if (count == 0) return kUnknown;
-  if (highest - lowest > options.obstacle_height) return highest;
-  return static_cast<float>(sum / count);
+  const float mean = static_cast<float>(sum / count);
+  const bool tall_face = highest - lowest > options.obstacle_height;
+  constexpr float kRounding = 1e-3f;  // metres
+  if (tall_face && mean - lowest >= options.max_step - kRounding) return highest;
+  return mean;
 }
 
 // Writes the merged elevation of every cell in `range` (and in the grid): per cell, the
