@@ -12,7 +12,7 @@
 //           pairs whose true poses are near each other (base within 1.5 m, optical axes
 //           within 30 degrees), across sessions; --fit DIR / --test DIR (repeatable).
 //
-//   build/bench/covariance_bench --fit /tmp/cov-bench/sim/human-2 --test /tmp/cov-bench/sim/human-3
+//   build/bench/covariance_bench --fit WORK/sim/human-2 --test WORK/sim/human-3
 //       [--max-pairs 150] [--pairs-out pairs.tsv]
 // With --merge DIR (repeatable) it also merges each scenario's sessions in order in process
 // (MapMerger, a temporary SQLite store, vocabulary from the first session as the daemon
