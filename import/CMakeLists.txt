@@ -27,6 +27,7 @@ target_sources(exomap_import PRIVATE
   topic_picking.cc
 )
 target_sources(exomap_import PRIVATE
+  euroc_rig.cc
   euroc_source.cc
   file_frames.cc
   frames_source.cc

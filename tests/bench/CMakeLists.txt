@@ -17,4 +17,4 @@ exomap_add_benchmark(navigation_bench SOURCES navigation_bench.cc LIBS exomap_se
 exomap_add_benchmark(localize_bench SOURCES localize_bench.cc ../integration/map_truth.cc
   LIBS exomap_client exomap_storage CLI11::CLI11 nlohmann_json::nlohmann_json)
 exomap_add_benchmark(covariance_bench SOURCES covariance_bench.cc
-  LIBS exomap_core exomap_storage exomap_client exomap_sim nlohmann_json::nlohmann_json)
+  LIBS exomap_core exomap_storage exomap_client exomap_import exomap_sim nlohmann_json::nlohmann_json)

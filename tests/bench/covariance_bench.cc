@@ -38,12 +38,14 @@
 
 #include "client/bundle/bundle.h"
 #include "core/eval/trajectory_metrics.h"
+#include "core/io/tum.h"
 #include "core/merge/keyframe_features.h"
 #include "core/merge/map_merger.h"
 #include "core/merge/merge_candidates.h"
 #include "core/registration/features.h"
 #include "core/registration/pnp_registration.h"
 #include "core/registration/stereo_depth.h"
+#include "import/euroc_rig.h"
 #include "tests/core/merge/merge_test_world.h"
 #include "tests/missing_data.h"
 #include "tests/sim/tum_io.h"
@@ -129,46 +131,13 @@ bool RegisterPair(const reg::ImageFeatures& query, const reg::PinholeCamera& que
 
 // ---------------------------------------------------------------- real EuRoC V1_01 pairs
 
-// Reads one EuRoC sensor.yaml: intrinsics, radtan distortion, T_BS, resolution.
-bool ReadEurocCamera(const fs::path& file, cv::Matx33d* K, cv::Mat* dist, Eigen::Isometry3d* T_BS,
-                     cv::Size* size) {
-  try {
-    cv::FileStorage fsr(file.string(), cv::FileStorage::READ);
-    if (!fsr.isOpened()) return false;
-    std::vector<double> in, d, t;
-    std::vector<int> res;
-    fsr["intrinsics"] >> in;
-    fsr["distortion_coefficients"] >> d;
-    fsr["T_BS"]["data"] >> t;
-    fsr["resolution"] >> res;
-    if (in.size() != 4 || d.size() != 4 || t.size() != 16 || res.size() != 2) return false;
-    *K = cv::Matx33d(in[0], 0, in[2], 0, in[1], in[3], 0, 0, 1);
-    *dist = cv::Mat(d, true).reshape(1, 1);
-    Eigen::Matrix4d m;
-    for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = t[i];
-    T_BS->matrix() = m;
-    *size = cv::Size(res[0], res[1]);
-    return true;
-  } catch (const cv::Exception&) {
-    return false;
-  }
-}
-
-// Body poses from a TUM file keyed by time in milliseconds.
-std::map<int64_t, Eigen::Isometry3d> ReadTumByMs(const fs::path& file) {
+// Ground-truth body poses keyed by time in milliseconds (EuRoC stamps are whole ms); empty
+// when the file cannot be read.
+std::map<int64_t, Eigen::Isometry3d> TruthByMs(const fs::path& file) {
   std::map<int64_t, Eigen::Isometry3d> poses;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream s(line);
-    double t, x, y, z, qx, qy, qz, qw;
-    if (!(s >> t >> x >> y >> z >> qx >> qy >> qz >> qw)) continue;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(x, y, z);
-    poses[std::llround(t * 1000.0)] = T;
-  }
+  auto read = core::ReadTum(file);
+  if (!read.ok()) return poses;
+  for (const core::StampedPose& p : *read) poses[std::llround(p.t * 1000.0)] = p.pose.ToIsometry();
   return poses;
 }
 
@@ -203,21 +172,15 @@ std::vector<PairSample> EurocPairs() {
     std::fprintf(stderr, "euroc: skipped, %s\n", missing.c_str());
     return {};
   }
-  reg::StereoCalibration calib;
-  cv::Size size_left, size_right;
-  if (!ReadEurocCamera(start / "cam0" / "sensor.yaml", &calib.K_left, &calib.dist_left,
-                       &calib.T_base_left, &size_left) ||
-      !ReadEurocCamera(start / "cam1" / "sensor.yaml", &calib.K_right, &calib.dist_right,
-                       &calib.T_base_right, &size_right)) {
-    std::fprintf(stderr, "euroc: skipped, sensor.yaml unreadable\n");
+  core::StatusOr<reg::StereoCalibration> calib = import::ReadEurocRig(start);
+  if (!calib.ok()) {
+    std::fprintf(stderr, "euroc: skipped, %s\n", calib.status().message().c_str());
     return {};
   }
-  calib.width = size_left.width;
-  calib.height = size_left.height;
-  auto rect = reg::BuildStereoRectification(calib);
+  auto rect = reg::BuildStereoRectification(*calib);
   if (!rect.ok()) return {};
   const reg::PinholeCamera& cam = rect->rectified_left;
-  const auto gt = ReadTumByMs(gt_file);
+  const auto gt = TruthByMs(gt_file);
   auto body_relative = [&](int64_t cand_ms, int64_t query_ms, Eigen::Isometry3d* T) {
     if (!gt.count(cand_ms) || !gt.count(query_ms)) return false;
     *T = gt.at(cand_ms).inverse() * gt.at(query_ms);

@@ -4,14 +4,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
-#include <sstream>
 
+#include "core/io/tum.h"
 #include "core/registration/features.h"
 #include "core/registration/pnp_registration.h"
 #include "core/registration/stereo_depth.h"
+#include "import/euroc_rig.h"
 #include "tests/core/registration/synthetic_scene.h"
 #include "tests/missing_data.h"
 
@@ -22,46 +22,13 @@ namespace fs = std::filesystem;
 
 const fs::path kData = exomap::testing::RealData();
 
-// Reads one EuRoC sensor.yaml: intrinsics, radtan distortion and T_BS (camera in body).
-bool ReadEurocCamera(const fs::path& file, cv::Matx33d* K, cv::Mat* dist, Eigen::Isometry3d* T_BS,
-                     cv::Size* size) {
-  try {
-    cv::FileStorage fsr(file.string(), cv::FileStorage::READ);
-    if (!fsr.isOpened()) return false;
-    std::vector<double> in, d, t;
-    std::vector<int> res;
-    fsr["intrinsics"] >> in;
-    fsr["distortion_coefficients"] >> d;
-    fsr["T_BS"]["data"] >> t;
-    fsr["resolution"] >> res;
-    if (in.size() != 4 || d.size() != 4 || t.size() != 16 || res.size() != 2) return false;
-    *K = cv::Matx33d(in[0], 0, in[2], 0, in[1], in[3], 0, 0, 1);
-    *dist = cv::Mat(d, true).reshape(1, 1);
-    Eigen::Matrix4d m;
-    for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = t[i];
-    T_BS->matrix() = m;
-    *size = cv::Size(res[0], res[1]);
-    return true;
-  } catch (const cv::Exception&) {
-    return false;
-  }
-}
-
-// Body poses in the world from a TUM file, keyed by time in milliseconds.
-std::map<int64_t, Eigen::Isometry3d> ReadTum(const fs::path& file) {
+// Ground-truth body poses keyed by time in milliseconds (EuRoC stamps are whole ms); empty
+// when the file cannot be read.
+std::map<int64_t, Eigen::Isometry3d> TruthByMs(const fs::path& file) {
   std::map<int64_t, Eigen::Isometry3d> poses;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream s(line);
-    double t, x, y, z, qx, qy, qz, qw;
-    if (!(s >> t >> x >> y >> z >> qx >> qy >> qz >> qw)) continue;
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-    T.translation() = Eigen::Vector3d(x, y, z);
-    poses[std::llround(t * 1000.0)] = T;
-  }
+  auto read = core::ReadTum(file);
+  if (!read.ok()) return poses;
+  for (const core::StampedPose& p : *read) poses[std::llround(p.t * 1000.0)] = p.pose.ToIsometry();
   return poses;
 }
 
@@ -77,17 +44,11 @@ TEST(EurocLoopTest, RecoversRelativeBodyPoseOfRealLoopClosures) {
   const std::string missing =
       exomap::testing::MissingData({pairs / "left_img_0.png", gt_file, cams / "cam1" / "sensor.yaml"});
   if (!missing.empty()) GTEST_SKIP() << missing;
-  StereoCalibration calib;
-  cv::Size size_left, size_right;
-  ASSERT_TRUE(ReadEurocCamera(cams / "cam0" / "sensor.yaml", &calib.K_left, &calib.dist_left,
-                              &calib.T_base_left, &size_left));
-  ASSERT_TRUE(ReadEurocCamera(cams / "cam1" / "sensor.yaml", &calib.K_right, &calib.dist_right,
-                              &calib.T_base_right, &size_right));
-  calib.width = size_left.width;
-  calib.height = size_left.height;
-  auto rect = BuildStereoRectification(calib);
+  StatusOr<StereoCalibration> calib = import::ReadEurocRig(cams);
+  ASSERT_TRUE(calib.ok()) << calib.status().ToString();
+  auto rect = BuildStereoRectification(*calib);
   ASSERT_TRUE(rect.ok()) << rect.status().ToString();
-  const auto gt = ReadTum(gt_file);
+  const auto gt = TruthByMs(gt_file);
   ASSERT_FALSE(gt.empty());
 
   const std::vector<LoopPair> loops = {{0, 1, 1403715386762, 1403715288312},
