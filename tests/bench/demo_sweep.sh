@@ -60,28 +60,8 @@ python3 -c 'import yaml' 2>/dev/null ||
   { echo "demo_sweep.sh: needs python3-yaml (apt-get install python3-yaml)" >&2; exit 2; }
 mkdir -p "$WORK"
 
-DAEMON_PID=""
-stop_daemon() {
-  if [ -n "$DAEMON_PID" ] && kill -0 "$DAEMON_PID" 2>/dev/null; then
-    kill -TERM "$DAEMON_PID"; wait "$DAEMON_PID" 2>/dev/null || true
-  fi
-  DAEMON_PID=""
-}
-trap stop_daemon EXIT
-
-# Starts exomapd on a fresh store in $1 and sets DAEMON_PID and DAEMON_ADDRESS.
-start_daemon() {
-  local run_dir=$1
-  "$BIN/exomapd" --store "$run_dir/exomap.db" --listen 127.0.0.1:0 >"$run_dir/exomapd.log" 2>&1 &
-  DAEMON_PID=$!
-  for _ in $(seq 100); do
-    DAEMON_ADDRESS=$(sed -n 's/^listening on \(127\.0\.0\.1:[0-9]*\)$/\1/p' "$run_dir/exomapd.log")
-    [ -n "$DAEMON_ADDRESS" ] && return 0
-    sleep 0.2
-  done
-  echo "demo_sweep.sh: exomapd did not start, see $run_dir/exomapd.log" >&2
-  exit 1
-}
+# start_daemon RUN_DIR, stop_daemon (and the EXIT trap that stops it).
+source "$(dirname "$0")/bench_daemon.sh"
 
 # "X,Y" of the query's start or goal ($2) in scenario.json ($1).
 query_point() {

@@ -68,19 +68,8 @@ print("\n".join(dirs))
 PY
 }
 
-# Starts exomapd on a fresh store in $1 and sets DAEMON_PID and DAEMON_ADDRESS.
-start_daemon() {
-  local run_dir=$1
-  "$BIN/exomapd" --store "$run_dir/exomap.db" --listen 127.0.0.1:0 >"$run_dir/exomapd.log" 2>&1 &
-  DAEMON_PID=$!
-  for _ in $(seq 100); do
-    DAEMON_ADDRESS=$(sed -n 's/^listening on \(127\.0\.0\.1:[0-9]*\)$/\1/p' "$run_dir/exomapd.log")
-    [ -n "$DAEMON_ADDRESS" ] && return 0
-    sleep 0.2
-  done
-  echo "seed_sweep.sh: exomapd did not start, see $run_dir/exomapd.log" >&2
-  exit 1
-}
+# start_daemon RUN_DIR, stop_daemon (and the EXIT trap that stops it).
+source "$(dirname "$0")/bench_daemon.sh"
 
 # The session id of a bundle folder.
 session_id() {
@@ -131,7 +120,7 @@ run_one() {
     fi
   done
   "${exomap[@]}" sessions list >"$run_dir/sessions.txt" 2>&1 || true
-  kill "$DAEMON_PID"; wait "$DAEMON_PID" 2>/dev/null || true
+  stop_daemon
   local merged total ate=nan first_ate=nan anchor_moved=nan
   total=${#names[@]}
   merged=$(awk 'NR > 1 && $3 == "merged"' "$run_dir/sessions.txt" | wc -l)
