@@ -30,12 +30,7 @@ struct NoisyScene {
 
 NoisyScene MakeNoisyScene(uint64_t seed) {
   NoisyScene s;
-  s.plane.texture = testing::RandomTexture(1536, seed);
-  s.plane.extent = 6.0;
-  s.plane.axis_s = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
-  s.plane.axis_t = Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitY();
-  s.plane.axis_t =
-      (s.plane.axis_t - s.plane.axis_t.dot(s.plane.axis_s) * s.plane.axis_s).normalized();
+  s.plane = testing::TiltedPlane(seed);
   s.depth = testing::RenderDepth(s.plane, s.cam);
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0, 1);

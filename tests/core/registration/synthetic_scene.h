@@ -50,6 +50,18 @@ struct TexturedPlane {
   Eigen::Vector3d Normal() const { return axis_s.cross(axis_t).normalized(); }
 };
 
+// A 6 m plane of RandomTexture(1536, seed) 2.5 m ahead, tilted about both image axes, as
+// the registration tests see it.
+inline TexturedPlane TiltedPlane(uint64_t seed) {
+  TexturedPlane plane;
+  plane.texture = RandomTexture(1536, seed);
+  plane.extent = 6.0;
+  plane.axis_s = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()) * Eigen::Vector3d::UnitX();
+  plane.axis_t = Eigen::AngleAxisd(-0.2, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitY();
+  plane.axis_t = (plane.axis_t - plane.axis_t.dot(plane.axis_s) * plane.axis_s).normalized();
+  return plane;
+}
+
 // A 752x480 camera like EuRoC's rectified left camera.
 inline PinholeCamera TestCamera() {
   PinholeCamera c;
