@@ -47,20 +47,29 @@ SessionState StateOf(mt::TempStore& store, const std::string& id) {
   return summary.ok() ? summary->state : SessionState::kReceived;
 }
 
-TEST(MergeRetriesTest, ARefusedWalkIsMergedAfterALaterWalkOfTheSamePlaces) {
+// Simulates lab walks 0..count-1 of the test world (seeds first_seed, first_seed + 1, ...)
+// into the store; their ids in that order, fewer (with a gtest failure) on error.
+std::vector<std::string> StoreLabWalks(mt::TempStore& store, int count, uint64_t first_seed) {
   const sim::World world = sim::testing::TestWorld();
   auto renderer = sim::Renderer::Create(world);
-  ASSERT_TRUE(renderer.ok()) << renderer.status().ToString();
+  EXPECT_TRUE(renderer.ok()) << renderer.status().ToString();
+  std::vector<std::string> walks;
+  for (int i = 0; renderer.ok() && i < count; ++i) {
+    auto walk = mt::SimulateAndStore(world, **renderer, mt::LabWalk(i), first_seed + i,
+                                     "walk " + std::to_string(i), store.store.get());
+    EXPECT_TRUE(walk.ok()) << walk.status().ToString();
+    if (!walk.ok()) break;
+    walks.push_back(walk->session.header.id);
+  }
+  return walks;
+}
+
+TEST(MergeRetriesTest, ARefusedWalkIsMergedAfterALaterWalkOfTheSamePlaces) {
   auto store = mt::OpenTempStore("merge_retries");
   ASSERT_TRUE(store.ok()) << store.status().ToString();
   mt::TempStore& st = **store;
-  std::vector<std::string> walks;
-  for (int i = 0; i < 4; ++i) {
-    auto walk = mt::SimulateAndStore(world, **renderer, mt::LabWalk(i), 41 + i,
-                                     "walk " + std::to_string(i), st.store.get());
-    ASSERT_TRUE(walk.ok()) << walk.status().ToString();
-    walks.push_back(walk->session.header.id);
-  }
+  const std::vector<std::string> walks = StoreLabWalks(st, 4, 41);
+  ASSERT_EQ(walks.size(), 4u);
   ProgressBoard board;
   const std::atomic<bool> not_cancelled{false};
 
@@ -104,19 +113,11 @@ TEST(MergeRetriesTest, ARefusedWalkIsMergedAfterALaterWalkOfTheSamePlaces) {
 }
 
 TEST(MergeRetriesTest, AWalkRefusedForWhatItHoldsIsNotRetriedByItself) {
-  const sim::World world = sim::testing::TestWorld();
-  auto renderer = sim::Renderer::Create(world);
-  ASSERT_TRUE(renderer.ok()) << renderer.status().ToString();
   auto store = mt::OpenTempStore("merge_no_retries");
   ASSERT_TRUE(store.ok()) << store.status().ToString();
   mt::TempStore& st = **store;
-  std::vector<std::string> walks;
-  for (int i = 0; i < 3; ++i) {
-    auto walk = mt::SimulateAndStore(world, **renderer, mt::LabWalk(i), 51 + i,
-                                     "walk " + std::to_string(i), st.store.get());
-    ASSERT_TRUE(walk.ok()) << walk.status().ToString();
-    walks.push_back(walk->session.header.id);
-  }
+  const std::vector<std::string> walks = StoreLabWalks(st, 3, 51);
+  ASSERT_EQ(walks.size(), 3u);
   ASSERT_TRUE(st.store->PutBlob(walks[1], 0, core::BlobKind::kColor, "not a png").ok());
   std::unique_ptr<MergeJob> job = NewJob(st, core::DisplacementLimits{});
   ASSERT_NE(job, nullptr);
