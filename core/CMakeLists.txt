@@ -4,6 +4,7 @@ add_library(exomap_core STATIC
   common/host_port.cc
   common/parallel.cc
   common/status.cc
+  common/union_find.cc
   common/uuid.cc
   store/cloud_blob.cc
   store/session_store.cc
