@@ -2,26 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <optional>
 #include <unordered_map>
 
+#include "core/common/union_find.h"
+
 namespace exomap::core::planning {
 namespace {
-
-class UnionFind {
- public:
-  explicit UnionFind(size_t n) : root_(n) { std::iota(root_.begin(), root_.end(), 0); }
-  int32_t Find(int32_t a) {
-    while (root_[a] != a) a = root_[a] = root_[root_[a]];
-    return a;
-  }
-  void Unite(int32_t a, int32_t b) { root_[Find(a)] = Find(b); }
-  void Add() { root_.push_back(static_cast<int32_t>(root_.size())); }
-
- private:
-  std::vector<int32_t> root_;
-};
 
 // The chain shortened greedily; nullopt when some step of it is not a valid motion.
 std::optional<std::vector<Eigen::Vector2d>> ValidShortChain(const std::vector<Eigen::Vector2d>& chain,

@@ -6,27 +6,18 @@
 #include <numeric>
 #include <queue>
 
+#include "core/common/union_find.h"
+
 namespace exomap::core::planning {
 namespace {
 
-// Union-find with path halving; returns dense component ids 0..count-1.
+// Dense component ids 0..count-1, numbered in the order of each component's first milestone.
 std::vector<int32_t> ConnectedComponents(size_t n, const std::vector<std::pair<int32_t, int32_t>>& edges,
                                          int32_t* count) {
-  std::vector<int32_t> root(n);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&root](int32_t a) {
-    while (root[a] != a) a = root[a] = root[root[a]];
-    return a;
-  };
-  for (const auto& [u, v] : edges) root[find(u)] = find(v);
-  std::vector<int32_t> id(n, -1), component(n);
-  *count = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const int32_t r = find(static_cast<int32_t>(i));
-    if (id[r] < 0) id[r] = (*count)++;
-    component[i] = id[r];
-  }
-  return component;
+  UnionFind sets(n);
+  for (const auto& [u, v] : edges) sets.Unite(u, v);
+  *count = sets.SetCount();
+  return sets.SetIds();
 }
 
 void BuildAdjacency(RoadmapGraph& graph, const std::vector<std::pair<int32_t, int32_t>>& edges) {

@@ -3,40 +3,29 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numeric>
+
+#include "core/common/union_find.h"
 
 namespace exomap::core {
-namespace {
-
-int FindRoot(std::vector<int>& parent, int i) {
-  while (parent[i] != i) i = parent[i] = parent[parent[i]];
-  return i;
-}
-
-}  // namespace
-
 StatusOr<SessionConnectivity> FindConnectedSessions(
     int num_sessions, const std::vector<std::pair<int, int>>& inter_session_links, int anchor) {
   if (num_sessions < 1) return InvalidArgument("connectivity needs at least one session");
   if (anchor < 0 || anchor >= num_sessions) {
     return InvalidArgument("anchor session " + std::to_string(anchor) + " is out of range");
   }
-  std::vector<int> parent(num_sessions);
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind parts(static_cast<size_t>(num_sessions));  // each part named by its smallest session
   for (const auto& [a, b] : inter_session_links) {
     if (a < 0 || a >= num_sessions || b < 0 || b >= num_sessions) {
       return InvalidArgument("inter-session link " + std::to_string(a) + "-" + std::to_string(b) +
                              " names a session outside 0.." + std::to_string(num_sessions - 1));
     }
-    const int ra = FindRoot(parent, a);
-    const int rb = FindRoot(parent, b);
-    if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);  // root = smallest index
+    parts.Unite(a, b);
   }
   SessionConnectivity result;
   result.anchor = anchor;
-  const int anchor_root = FindRoot(parent, anchor);
+  const int anchor_root = parts.Find(anchor);
   for (int s = 0; s < num_sessions; ++s) {
-    const int root = FindRoot(parent, s);
+    const int root = parts.Find(s);
     result.part_anchor.push_back(root == anchor_root ? anchor : root);
     result.connected.push_back(root == anchor_root);
     if (root != anchor_root) result.disconnected.push_back(s);

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <exception>
 #include <memory>
-#include <numeric>
 
+#include "core/common/union_find.h"
 #include "core/pose_graph/se3_residual.h"
 
 namespace exomap::core {
@@ -65,24 +65,6 @@ SessionDisplacement DisplacementOf(int session, const std::vector<VertexMove>& m
   }
   return d;
 }
-
-// Smallest-root union-find over dense indices.
-class UnionFind {
- public:
-  explicit UnionFind(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int Find(int i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void Union(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 const char* TerminationName(ceres::TerminationType type) {
   switch (type) {
@@ -262,7 +244,7 @@ std::vector<VertexKey> PoseGraph::FindGaugeFreeParts() const {
   UnionFind parts(n);
   std::vector<bool> has_edge(n, false);
   for (const EdgeEntry& edge : edges_) {
-    parts.Union(edge.from, edge.to);
+    parts.Unite(edge.from, edge.to);
     has_edge[edge.from] = has_edge[edge.to] = true;
   }
   std::vector<bool> anchored(n, false);

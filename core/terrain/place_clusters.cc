@@ -2,29 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <unordered_map>
+
+#include "core/common/union_find.h"
 
 namespace exomap::core::terrain {
 namespace {
-
-// Union-find over vertex indices.
-class DisjointSets {
- public:
-  explicit DisjointSets(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  size_t Find(size_t i) {
-    while (parent_[i] != i) i = parent_[i] = parent_[parent_[i]];
-    return i;
-  }
-  void Join(size_t a, size_t b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<size_t> parent_;
-};
 
 struct CellKey {
   int64_t x, y, z;
@@ -39,7 +22,7 @@ struct CellKeyHash {
 // Joins every pair of vertices (of one label) closer than `link` using a hash grid of
 // cell size `link`, so the cost is near linear in the vertex count.
 void LinkNearby(const std::vector<Eigen::Vector3d>& positions, const std::vector<size_t>& ids,
-                double link, DisjointSets& sets) {
+                double link, UnionFind& sets) {
   if (link <= 0) return;
   std::unordered_map<CellKey, std::vector<size_t>, CellKeyHash> grid;
   auto key_of = [link](const Eigen::Vector3d& p) {
@@ -58,7 +41,7 @@ void LinkNearby(const std::vector<Eigen::Vector3d>& positions, const std::vector
           if (it == grid.end()) continue;
           for (size_t other : it->second) {
             if (other > id && (positions[other] - positions[id]).squaredNorm() < link2)
-              sets.Join(id, other);
+              sets.Unite(static_cast<int32_t>(id), static_cast<int32_t>(other));
           }
         }
   }
@@ -79,16 +62,16 @@ std::vector<PlaceCluster> ClusterVerticesByLabel(
     keys.push_back(key);
     positions.push_back(pose.translation);
   }
-  DisjointSets sets(keys.size());
+  UnionFind sets(keys.size());
   for (const auto& [label, ids] : by_label) {
     LinkNearby(positions, ids, options.cluster_link_distance, sets);
   }
   // Vertices are visited in key order, so each root is the cluster's first vertex.
   const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options.crop_margin);
-  std::map<size_t, PlaceCluster> by_root;
+  std::map<int32_t, PlaceCluster> by_root;
   for (const auto& [label, ids] : by_label) {
     for (size_t id : ids) {
-      PlaceCluster& cluster = by_root[sets.Find(id)];
+      PlaceCluster& cluster = by_root[sets.Find(static_cast<int32_t>(id))];
       cluster.label = label;
       cluster.vertices.push_back(keys[id]);
       cluster.centroid += positions[id];
