@@ -66,8 +66,11 @@ PlacedScan PlaceKeyframeScan(const Pose& T_map_base, const Pose& T_base_camera,
 
 // An octree with every scan's rays inserted (discretised, lazy evaluation, then inner nodes
 // updated and the tree pruned). Never null; InvalidArgument when the options are invalid.
+// The rays are traced on up to `workers` threads (0: every core) and the scans added in
+// order, so the tree is the same, byte for byte, for any number of workers.
 StatusOr<std::unique_ptr<octomap::OcTree>> BuildSessionOctree(const std::vector<PlacedScan>& scans,
-                                                              const OctreeOptions& options);
+                                                              const OctreeOptions& options,
+                                                              int workers = 1);
 
 // How detected changes are filtered.
 struct ChangeOptions {

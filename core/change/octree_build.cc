@@ -2,11 +2,14 @@
 
 #include <octomap/OcTree.h>
 
+#include <algorithm>
 #include <cmath>
+#include <future>
 #include <sstream>
 
 #include "core/change/change_detection.h"
 #include "core/change/octree_voxels.h"
+#include "core/common/parallel.h"
 
 namespace exomap::core::change {
 
@@ -37,23 +40,76 @@ PlacedScan PlaceKeyframeScan(const Pose& T_map_base, const Pose& T_base_camera,
   return scan;
 }
 
+namespace {
+
+// The voxels one scan's rays mark free and occupied, as insertPointCloud with discretize
+// computes them before updating the tree.
+struct ScanUpdate {
+  octomap::KeySet free, occupied;
+};
+
+// Computes one scan's update on a scratch tree of the same resolution (OctoMap's ray
+// tracing keeps a per-tree buffer, so concurrent scans each need their own tree).
+ScanUpdate ComputeScanUpdate(const PlacedScan& scan, double resolution, double max_range) {
+  octomap::Pointcloud cloud;
+  cloud.reserve(scan.points.size());
+  for (const auto& p : scan.points) cloud.push_back(p.x(), p.y(), p.z());
+  const octomap::point3d origin(scan.origin.x(), scan.origin.y(), scan.origin.z());
+  octomap::OcTree scratch(resolution);
+  ScanUpdate update;
+  scratch.computeDiscreteUpdate(cloud, origin, update.free, update.occupied, max_range);
+  return update;
+}
+
+// Adds one scan's update to the tree, free voxels first, as insertPointCloud does.
+void ApplyScanUpdate(const ScanUpdate& update, octomap::OcTree& tree) {
+  for (const octomap::OcTreeKey& key : update.free) tree.updateNode(key, false, /*lazy_eval=*/true);
+  for (const octomap::OcTreeKey& key : update.occupied) {
+    tree.updateNode(key, true, /*lazy_eval=*/true);
+  }
+}
+
+// The updates of scans [begin, end), computed on up to `workers` threads.
+std::vector<ScanUpdate> ComputeScanUpdates(const std::vector<PlacedScan>& scans, size_t begin,
+                                           size_t end, double resolution, double max_range,
+                                           int workers) {
+  std::vector<ScanUpdate> updates(end - begin);
+  (void)ParallelFor(end - begin, workers, [&](size_t i) {
+    updates[i] = ComputeScanUpdate(scans[begin + i], resolution, max_range);
+    return Status::Ok();
+  });
+  return updates;
+}
+
+}  // namespace
+
 StatusOr<std::unique_ptr<octomap::OcTree>> BuildSessionOctree(const std::vector<PlacedScan>& scans,
-                                                              const OctreeOptions& options) {
+                                                              const OctreeOptions& options,
+                                                              int workers) {
   std::string why;
   if (!options.IsValid(&why)) return InvalidArgument("octree options: " + why);
+  for (const auto& scan : scans) {
+    if (!scan.origin.allFinite()) return InvalidArgument("a scan origin is not finite");
+  }
   auto tree = std::make_unique<octomap::OcTree>(options.resolution);
   tree->setProbHit(options.prob_hit);
   tree->setProbMiss(options.prob_miss);
   tree->setClampingThresMin(options.clamping_min);
   tree->setClampingThresMax(options.clamping_max);
-  for (const auto& scan : scans) {
-    if (!scan.origin.allFinite()) return InvalidArgument("a scan origin is not finite");
-    octomap::Pointcloud cloud;
-    cloud.reserve(scan.points.size());
-    for (const auto& p : scan.points) cloud.push_back(p.x(), p.y(), p.z());
-    const octomap::point3d origin(scan.origin.x(), scan.origin.y(), scan.origin.z());
-    tree->insertPointCloud(cloud, origin, options.max_range, /*lazy_eval=*/true,
-                           /*discretize=*/true);
+  // The rays of the next batch of scans are traced while this batch updates the tree, in
+  // scan order, so the tree is the one inserting the scans one by one gives.
+  const size_t batch = static_cast<size_t>(4 * WorkerCount(workers));
+  auto compute = [&](size_t begin) {
+    return ComputeScanUpdates(scans, begin, std::min(begin + batch, scans.size()),
+                              options.resolution, options.max_range, workers);
+  };
+  std::vector<ScanUpdate> current = compute(0);
+  for (size_t begin = 0; begin < scans.size(); begin += batch) {
+    std::future<std::vector<ScanUpdate>> next;
+    const size_t next_begin = begin + batch;
+    if (next_begin < scans.size()) next = std::async(std::launch::async, compute, next_begin);
+    for (const ScanUpdate& update : current) ApplyScanUpdate(update, *tree);
+    current = next.valid() ? next.get() : std::vector<ScanUpdate>{};
   }
   tree->updateInnerOccupancy();
   tree->prune();

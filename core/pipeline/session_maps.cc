@@ -41,7 +41,7 @@ const SessionSubmap* SessionMaps::Cached(const std::string& session_id,
 StatusOr<std::shared_ptr<const octomap::OcTree>> SessionMaps::At(
     SessionStore& store, const std::string& session_id, const std::map<int64_t, Pose>& poses) {
   if (const SessionSubmap* cached = Cached(session_id, poses)) return cached->tree;
-  StatusOr<SessionSubmap> placed = Place(store, session_id, poses, &counters_);
+  StatusOr<SessionSubmap> placed = Place(store, session_id, poses, /*workers=*/1, &counters_);
   if (!placed.ok()) return placed.status();
   std::shared_ptr<const octomap::OcTree> tree = placed->tree;
   Remember(session_id, std::move(placed).value());
@@ -62,8 +62,10 @@ StatusOr<SessionMaps::Placed> SessionMaps::PlaceAll(SessionStore& store,
   }
   std::vector<std::optional<SessionSubmap>> placed(missing.size());
   std::vector<SessionMapCounters> counters(missing.size());
+  const int workers_each = missing.size() == 1 ? workers : 1;
   EXOMAP_RETURN_IF_ERROR(ParallelFor(missing.size(), workers, [&](size_t i) {
-    StatusOr<SessionSubmap> submap = Place(store, missing[i]->id, missing[i]->poses, &counters[i]);
+    StatusOr<SessionSubmap> submap =
+        Place(store, missing[i]->id, missing[i]->poses, workers_each, &counters[i]);
     if (!submap.ok()) return submap.status();
     placed[i] = std::move(submap).value();
     return Status::Ok();
@@ -77,11 +79,15 @@ StatusOr<SessionMaps::Placed> SessionMaps::PlaceAll(SessionStore& store,
 }
 
 StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::string& session_id,
-                                           const std::map<int64_t, Pose>& poses,
+                                           const std::map<int64_t, Pose>& poses, int workers,
                                            SessionMapCounters* counters) const {
-  if (options_.always_cast_rays) return BuildAndStore(store, session_id, poses, counters);
-  StatusOr<SessionSubmap> stored = StoredOrBuilt(store, session_id, poses, counters);
+  if (options_.always_cast_rays) return BuildAndStore(store, session_id, poses, workers, counters);
+  StatusOr<SessionSubmap> stored = StoredOrBuilt(store, session_id, poses, workers, counters);
   if (!stored.ok()) return stored.status();
+  if (stored->poses == poses) return stored;
+  if (options_.moved == MovedSessionMaps::kCast) {
+    return BuildAndStore(store, session_id, poses, workers, counters);
+  }
   const auto correction = change::EstimatePiecewiseCorrection(
       stored->poses, poses, options_.vertices_per_piece, options_.bend_tolerance.lever_arm);
   if (correction && correction->identity) return stored;
@@ -98,17 +104,18 @@ StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::strin
       "session {} bent by {:.3f} m since its submap was cast (tolerance {:.3f} m): "
       "casting its rays again",
       session_id, correction ? correction->worst_residual : -1.0, options_.bend_tolerance.distance);
-  return BuildAndStore(store, session_id, poses, counters);
+  return BuildAndStore(store, session_id, poses, workers, counters);
 }
 
 StatusOr<SessionSubmap> SessionMaps::StoredOrBuilt(SessionStore& store,
                                                    const std::string& session_id,
                                                    const std::map<int64_t, Pose>& poses,
+                                                   int workers,
                                                    SessionMapCounters* counters) const {
   const Clock::time_point start = Clock::now();
   StatusOr<std::string> bytes = store.GetSubmap(session_id);
   if (bytes.status().code() == StatusCode::kNotFound) {
-    return BuildAndStore(store, session_id, poses, counters);
+    return BuildAndStore(store, session_id, poses, workers, counters);
   }
   if (!bytes.ok()) return bytes.status();
   StatusOr<SessionSubmap> submap = DeserializeSubmap(*bytes);
@@ -117,7 +124,7 @@ StatusOr<SessionSubmap> SessionMaps::StoredOrBuilt(SessionStore& store,
   if (!submap.ok()) {
     spdlog::warn("the stored submap of session {} is unreadable ({}); casting its rays again",
                  session_id, submap.status().message());
-    return BuildAndStore(store, session_id, poses, counters);
+    return BuildAndStore(store, session_id, poses, workers, counters);
   }
   return submap;
 }
@@ -125,9 +132,11 @@ StatusOr<SessionSubmap> SessionMaps::StoredOrBuilt(SessionStore& store,
 StatusOr<SessionSubmap> SessionMaps::BuildAndStore(SessionStore& store,
                                                    const std::string& session_id,
                                                    const std::map<int64_t, Pose>& poses,
+                                                   int workers,
                                                    SessionMapCounters* counters) const {
   const Clock::time_point start = Clock::now();
-  StatusOr<SessionSubmap> built = BuildSessionSubmap(store, session_id, poses, options_.build);
+  StatusOr<SessionSubmap> built =
+      BuildSessionSubmap(store, session_id, poses, options_.build, workers);
   if (!built.ok()) return built.status();
   EXOMAP_RETURN_IF_ERROR(store.PutSubmap(session_id, SerializeSubmap(*built)));
   ++counters->built;

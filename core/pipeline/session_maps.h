@@ -21,24 +21,39 @@
 
 namespace exomap::core::pipeline {
 
+// How the octree of a session a merge moved is made at its new poses.
+enum class MovedSessionMaps {
+  // Its rays are cast again (on every worker): the octree a full replay casts, so the
+  // lifelong map and the change reports are the full replay's. The default: a merge moves
+  // at most the active window's sessions, so this costs a few sessions' casts, not the
+  // history's.
+  kCast,
+  // Its stored submap is resampled through the piecewise-rigid correction when that
+  // explains every piece within bend_tolerance, and cast again otherwise. Cheaper, but a
+  // resampled surface lies up to half a voxel from where casting puts it, and change
+  // detection reports some of those shifts as changes (docs/benchmarks.md, "Lifelong").
+  kResample,
+};
+
 struct SessionMapsOptions {
   SubmapBuildOptions build;
-  // A moved session is resampled when each piece's rigid correction explains the piece's
-  // vertices within this (translation + angle × lever arm), and rebuilt from its rays
-  // otherwise. One voxel at the end of a 5 m ray.
+  MovedSessionMaps moved = MovedSessionMaps::kCast;
+  // kResample only: a moved session is resampled when each piece's rigid correction
+  // explains the piece's vertices within this (translation + angle × lever arm), and
+  // rebuilt from its rays otherwise. One voxel at the end of a 5 m ray.
   change::MoveTolerance bend_tolerance{0.05, 5.0};
   int vertices_per_piece = 5;         // consecutive vertices that move as one rigid piece
   int64_t cache_bytes = 256ll << 20;  // placed octrees kept in memory
-  // Benchmark baseline only: always cast the rays again, never resample (the cost before
-  // submaps existed).
+  // Benchmark baseline only: always cast the rays again, never use a stored submap (the
+  // cost before submaps existed).
   bool always_cast_rays = false;
 };
 
 // What the octrees asked for since the last TakeCounters.
 struct SessionMapCounters {
   int cache_hits = 0;
-  int resampled = 0;  // re-placed by a rigid correction
-  int built = 0;      // rays cast (first merge, bent beyond the tolerance, baseline)
+  int resampled = 0;  // re-placed by a rigid correction (MovedSessionMaps::kResample)
+  int built = 0;      // rays cast (first merge, moved, bent beyond the tolerance, baseline)
   int loaded = 0;     // stored submaps read
   double seconds_build = 0, seconds_resample = 0, seconds_load = 0;
 };
@@ -61,7 +76,8 @@ class SessionMaps {
 
   // The octrees of several sessions, placed at once on up to `workers` threads (0: every
   // core) as At would one after the other, by session id; the cache keeps them too while its
-  // bound allows. The octrees do not depend on the number of workers.
+  // bound allows. A lone session's rays are cast on every worker, several sessions each on
+  // one. The octrees do not depend on the number of workers.
   using Placed = std::map<std::string, std::shared_ptr<const octomap::OcTree>>;
   StatusOr<Placed> PlaceAll(SessionStore& store, const std::vector<SessionAt>& sessions,
                             int workers);
@@ -82,15 +98,16 @@ class SessionMaps {
   const SessionSubmap* Cached(const std::string& session_id, const std::map<int64_t, Pose>& poses);
   // The session's octree at `poses`, from its stored submap or its rays; touches no cache,
   // so several may run at once.
+  // Rays are cast on up to `workers` threads.
   StatusOr<SessionSubmap> Place(SessionStore& store, const std::string& session_id,
-                                const std::map<int64_t, Pose>& poses,
+                                const std::map<int64_t, Pose>& poses, int workers,
                                 SessionMapCounters* counters) const;
   // The stored submap, or one built from the rays at `poses` and stored.
   StatusOr<SessionSubmap> StoredOrBuilt(SessionStore& store, const std::string& session_id,
-                                        const std::map<int64_t, Pose>& poses,
+                                        const std::map<int64_t, Pose>& poses, int workers,
                                         SessionMapCounters* counters) const;
   StatusOr<SessionSubmap> BuildAndStore(SessionStore& store, const std::string& session_id,
-                                        const std::map<int64_t, Pose>& poses,
+                                        const std::map<int64_t, Pose>& poses, int workers,
                                         SessionMapCounters* counters) const;
   void Remember(const std::string& session_id, SessionSubmap placed);
 

@@ -38,7 +38,7 @@ size_t SessionSubmap::MemoryBytes() const {
 
 StatusOr<SessionSubmap> BuildSessionSubmap(SessionStore& store, const std::string& session_id,
                                            const std::map<int64_t, Pose>& poses,
-                                           const SubmapBuildOptions& options) {
+                                           const SubmapBuildOptions& options, int workers) {
   StatusOr<SessionHeader> header = store.GetSessionHeader(session_id);
   if (!header.ok()) return header.status();
   std::vector<change::PlacedScan> scans;
@@ -51,7 +51,7 @@ StatusOr<SessionSubmap> BuildSessionSubmap(SessionStore& store, const std::strin
     scans.push_back(change::PlaceKeyframeScan(pose, header->camera.T_base_camera, *cloud));
   }
   StatusOr<std::unique_ptr<octomap::OcTree>> tree =
-      change::BuildSessionOctree(scans, options.octree);
+      change::BuildSessionOctree(scans, options.octree, workers);
   if (!tree.ok()) return tree.status();
   std::vector<Eigen::Vector3d> walked;
   for (const auto& [vertex_id, pose] : poses) walked.push_back(pose.translation);

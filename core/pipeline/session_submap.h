@@ -36,10 +36,11 @@ struct SessionSubmap {
 };
 
 // Casts the rays of every keyframe cloud of `session_id` placed at `poses` (vertices
-// without a cloud add nothing), then carves the walked body free.
+// without a cloud add nothing) on up to `workers` threads, then carves the walked body
+// free. The tree does not depend on the number of workers.
 StatusOr<SessionSubmap> BuildSessionSubmap(SessionStore& store, const std::string& session_id,
                                            const std::map<int64_t, Pose>& poses,
-                                           const SubmapBuildOptions& options);
+                                           const SubmapBuildOptions& options, int workers = 1);
 
 // "EXSM", format 1, the poses, the tree's .ot bytes, a CRC-32 trailer.
 std::string SerializeSubmap(const SessionSubmap& submap);

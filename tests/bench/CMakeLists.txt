@@ -18,3 +18,4 @@ exomap_add_benchmark(localize_bench SOURCES localize_bench.cc ../integration/map
   LIBS exomap_client exomap_storage CLI11::CLI11 nlohmann_json::nlohmann_json)
 exomap_add_benchmark(covariance_bench SOURCES covariance_bench.cc
   LIBS exomap_core exomap_storage exomap_client exomap_import exomap_sim nlohmann_json::nlohmann_json)
+exomap_add_benchmark(octree_cast_bench SOURCES octree_cast_bench.cc LIBS exomap_core exomap_client)

@@ -251,6 +251,39 @@ TEST(ChangeDetectionTest, RejectsDifferentResolutionsAndBadOptions) {
   EXPECT_FALSE(BuildSessionOctree({}, OctreeOptions{.resolution = 0}).ok());
 }
 
+// Casting on several threads must give the tree one thread gives, byte for byte: the
+// merge's layers, their stored blobs and the byte-identical exports depend on it. Nine
+// overlapping scans (more than one batch of updates), with rays that reach max_range.
+TEST(BuildSessionOctreeTest, WorkersGiveTheSameTreeByteForByte) {
+  std::vector<Box> scene = RoomWith(Crate(0.3, 0.9));
+  std::vector<PlacedScan> scans;
+  for (int i = 0; i < 9; ++i) scans.push_back(ScanBoxes(scene, {-1.5 + 0.35 * i, -1.4, 1.0}));
+  OctreeOptions short_rays;
+  short_rays.max_range = 2.5;
+  for (const OctreeOptions& options : {OctreeOptions{}, short_rays}) {
+    auto one = BuildSessionOctree(scans, options, 1);
+    ASSERT_TRUE(one.ok());
+    for (int workers : {2}) {
+      auto many = BuildSessionOctree(scans, options, workers);
+      ASSERT_TRUE(many.ok());
+      EXPECT_EQ(SerializeOctree(**many), SerializeOctree(**one)) << workers << " workers";
+    }
+  }
+  // And the one-thread tree is the one OctoMap's own insertion gives.
+  octomap::OcTree reference(0.05);
+  for (const PlacedScan& scan : scans) {
+    octomap::Pointcloud cloud;
+    for (const auto& p : scan.points) cloud.push_back(p.x(), p.y(), p.z());
+    reference.insertPointCloud(cloud, octomap::point3d(scan.origin.x(), scan.origin.y(),
+                                                       scan.origin.z()),
+                               5.0, /*lazy_eval=*/true, /*discretize=*/true);
+  }
+  reference.updateInnerOccupancy();
+  reference.prune();
+  auto one = BuildSessionOctree(scans, OctreeOptions{}, 1);
+  EXPECT_EQ(SerializeOctree(**one), SerializeOctree(reference));
+}
+
 TEST(ChangeDetectionTest, ReplayEqualsStepByStepUpdates) {
   auto s1 = ScanRoom(RoomWith(Crate(-1.0, 1.0)));
   auto s2 = ScanRoom(RoomWith(Crate(1.2, 1.0)));

@@ -1,8 +1,9 @@
-// The layer update of a merge, on a real SQLite store: with settled sessions and submaps
-// re-placed instead of re-cast, the lifelong map and the change report must be what the
-// full fold over every session's freshly cast octree gives at the same poses (within a
-// voxel), the work per merge must not grow with the number of sessions, and a builder
-// reloaded from the store must continue exactly as one that never stopped.
+// The layer update of a merge, on a real SQLite store: with settled sessions and moved
+// sessions cast again, the lifelong map and the change report must be what the full fold over
+// every session's freshly cast octree gives at the same poses, voxel for voxel (re-placed by
+// resampling instead: within a voxel); the work per merge must not grow with the number of
+// sessions, and a builder reloaded from the store must continue exactly as one that never
+// stopped.
 
 #include "core/pipeline/map_layers.h"
 
@@ -174,6 +175,23 @@ TEST_F(MapLayersTest, SettledFoldEqualsTheFullFoldAtTheSamePoses) {
   Merge(builder, 0, kSessions);
   const change::ChangeResult full = FullFold();
   const MapLayers& layers = builder.head();
+  ASSERT_TRUE(layers.lifelong && layers.removed && layers.added && layers.settled);
+  // Moved sessions are cast again, so the map and the last merge's change report are the
+  // full fold's, voxel for voxel and log-odds for log-odds.
+  EXPECT_EQ(change::SerializeOctree(*layers.lifelong), change::SerializeOctree(*full.lifelong));
+  EXPECT_EQ(change::SerializeOctree(*layers.removed), change::SerializeOctree(*full.removed));
+  EXPECT_EQ(change::SerializeOctree(*layers.added), change::SerializeOctree(*full.added));
+  // The crate moved at walk 4: the lifelong map has it at its new place.
+  EXPECT_GT(OccupiedIn(*layers.lifelong, kNewCrate), 100);
+  EXPECT_EQ(layers.settled_sessions.ids.size(), size_t{kSessions - kActive});
+}
+
+TEST_F(MapLayersTest, ResampledSessionsKeepTheFullFoldWithinAVoxel) {
+  options_.session_maps.moved = MovedSessionMaps::kResample;
+  MapLayerBuilder builder(options_);
+  Merge(builder, 0, kSessions);
+  const change::ChangeResult full = FullFold();
+  const MapLayers& layers = builder.head();
   ASSERT_TRUE(layers.lifelong && layers.removed && layers.settled);
   const octomap::KeySet ours = OccupiedKeys(*layers.lifelong),
                         theirs = OccupiedKeys(*full.lifelong);
@@ -181,23 +199,18 @@ TEST_F(MapLayersTest, SettledFoldEqualsTheFullFoldAtTheSamePoses) {
   EXPECT_GT(FractionWithinOneVoxel(theirs, ours), 0.99);
   // Resampling keeps a surface within a voxel but not voxel for voxel: on this scene each
   // re-placed octree holds up to 2.5 % more occupied voxels than one cast at the same poses,
-  // and the fold of seven 5.9 % more. The fold itself is exact: folding the same re-placed
-  // octrees from nothing gives the same voxels.
+  // and the fold of seven 5.9 % more.
   EXPECT_NEAR(double(ours.size()) / theirs.size(), 1.0, 0.08);
-  // The last merge's change report is the full fold's last step.
   const double removed = OccupiedKeys(*layers.removed).size();
   EXPECT_NEAR(removed, double(full.counts.removed), std::max(20.0, 0.05 * full.counts.removed));
-  // The crate moved at walk 4: the lifelong map has it at its new place and keeps at its
-  // old place only what the full fold keeps (the top no later camera saw).
   const double new_place = OccupiedIn(*full.lifelong, kNewCrate);
   const double old_place = OccupiedIn(*full.lifelong, kOldCrate);
   EXPECT_GT(new_place, 100);
   EXPECT_NEAR(OccupiedIn(*layers.lifelong, kNewCrate), new_place, 0.2 * new_place);
   EXPECT_NEAR(OccupiedIn(*layers.lifelong, kOldCrate), old_place, 0.1 * old_place + 10);
-  EXPECT_EQ(layers.settled_sessions.ids.size(), size_t{kSessions - kActive});
 }
 
-TEST_F(MapLayersTest, EachMergeFoldsAFewSessionsAndCastsOnlyTheNewOnesRays) {
+TEST_F(MapLayersTest, EachMergeFoldsAFewSessionsAndCastsOnlyTheNewAndTheMovedOnes) {
   MapLayerBuilder builder(options_);
   const std::vector<LayerUpdateReport> reports = Merge(builder, 0, kSessions);
   ASSERT_EQ(reports.size(), size_t{kSessions});
@@ -206,9 +219,23 @@ TEST_F(MapLayersTest, EachMergeFoldsAFewSessionsAndCastsOnlyTheNewOnesRays) {
     EXPECT_TRUE(reports[k].replayed) << "the nudge moves the active session";
     EXPECT_FALSE(reports[k].settled_rebuilt);
     EXPECT_LE(reports[k].sessions_folded, size_t{kActive + 1}) << "bounded, not every session";
+    // The new session, and the active one the nudge moved; never a settled one.
+    EXPECT_GE(reports[k].octrees.built, 2);
+    EXPECT_LE(reports[k].octrees.built, kActive + 1);
+    EXPECT_EQ(reports[k].octrees.resampled, 0);
+    EXPECT_FALSE(reports[k].changed_regions.empty()) << "terrain repaired, not rebuilt";
+  }
+}
+
+TEST_F(MapLayersTest, ResamplingCastsOnlyTheNewSessionsRays) {
+  options_.session_maps.moved = MovedSessionMaps::kResample;
+  MapLayerBuilder builder(options_);
+  const std::vector<LayerUpdateReport> reports = Merge(builder, 0, kSessions);
+  for (size_t k = 1; k < reports.size(); ++k) {
+    SCOPED_TRACE("merge " + std::to_string(k + 1));
+    EXPECT_LE(reports[k].sessions_folded, size_t{kActive + 1});
     EXPECT_EQ(reports[k].octrees.built, 1) << "rays are cast for the new session only";
     EXPECT_GE(reports[k].octrees.resampled, 1);
-    EXPECT_FALSE(reports[k].changed_regions.empty()) << "terrain repaired, not rebuilt";
   }
 }
 
@@ -226,10 +253,12 @@ TEST_F(MapLayersTest, TheFullReplayBaselineGivesTheSameMap) {
     full.Accept(std::move(layers).value());
   }
   EXPECT_EQ(reports.back().sessions_folded, size_t{kSessions}) << "the baseline folds everything";
-  const octomap::KeySet a = OccupiedKeys(*ours.head().lifelong),
-                        b = OccupiedKeys(*full.head().lifelong);
-  EXPECT_GT(FractionWithinOneVoxel(a, b), 0.99);
-  EXPECT_GT(FractionWithinOneVoxel(b, a), 0.99);
+  EXPECT_EQ(change::SerializeOctree(*ours.head().lifelong),
+            change::SerializeOctree(*full.head().lifelong));
+  EXPECT_EQ(change::SerializeOctree(*ours.head().removed),
+            change::SerializeOctree(*full.head().removed));
+  EXPECT_EQ(change::SerializeOctree(*ours.head().added),
+            change::SerializeOctree(*full.head().added));
 }
 
 TEST_F(MapLayersTest, AReloadedBuilderContinuesByteForByte) {
@@ -273,6 +302,7 @@ TEST_F(MapLayersTest, WorkersDoNotChangeTheLayers) {
 }
 
 TEST_F(MapLayersTest, ABentSessionIsCastAgainAndTheCacheStaysWithinItsBound) {
+  options_.session_maps.moved = MovedSessionMaps::kResample;
   options_.session_maps.cache_bytes = 1;  // keeps only the octree in use
   MapLayerBuilder builder(options_);
   Merge(builder, 0, 2);
