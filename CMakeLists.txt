@@ -11,6 +11,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(EXOMAP_BUILD_TESTS "Build the test suite and benchmarks" ON)
+# The session simulator exomap-sim (sim/, docs/simulator.md); the tests need it.
+option(EXOMAP_BUILD_SIM "Build the simulator exomap-sim" ON)
+if(EXOMAP_BUILD_TESTS AND NOT EXOMAP_BUILD_SIM AND NOT EXOMAP_FUZZ)
+  message(FATAL_ERROR "EXOMAP_BUILD_TESTS=ON needs the simulator: the tests use exomap_sim. "
+    "Configure with -DEXOMAP_BUILD_SIM=ON, or with -DEXOMAP_BUILD_TESTS=OFF to build without both.")
+endif()
 # Fuzzing (fuzz/, docs/fuzzing.md): with clang, builds only the libFuzzer targets and the
 # parser sources they need, under ASan and UBSan; use a build dir of its own (deploy/fuzz.sh).
 option(EXOMAP_FUZZ "Build only the libFuzzer targets (clang; its own build dir)" OFF)
@@ -50,6 +56,21 @@ add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(import)
+
+# The real-data folder: the public recordings and maps the data tests, the benchmarks and
+# exomap-sim read (not shipped; docs/benchmarks.md, "Real data"). Every test and benchmark
+# gets it as the compile definition EXOMAP_DATA_DIR (absolute and normalised: CMake makes a
+# relative -D value absolute from the working directory, any other relative value is taken
+# from the source tree), exomap-sim as the default of --data, and deploy/test.sh reads it
+# from build/tests/data_dir.txt.
+set(EXOMAP_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+  "Folder of the real recordings the data tests and benchmarks read (docs/benchmarks.md)")
+get_filename_component(EXOMAP_DATA_DIR_ABS "${EXOMAP_DATA_DIR}" ABSOLUTE
+  BASE_DIR "${CMAKE_SOURCE_DIR}")
+
+if(EXOMAP_BUILD_SIM)
+  add_subdirectory(sim)
+endif()
 if(EXOMAP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -1,11 +1,11 @@
-#include "tests/sim/changes.h"
+#include "sim/changes.h"
 
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
 #include "core/eval/point_index.h"
-#include "tests/sim/mesh.h"
+#include "sim/mesh.h"
 
 namespace exomap::sim {
 namespace {

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "tests/sim/world.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 

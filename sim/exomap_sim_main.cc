@@ -4,22 +4,24 @@
 //   exomap-sim render-map --world W [--walk P] [--changes C] --out PNG
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
-#include "tests/sim/changes.h"
-#include "tests/sim/import/top_view.h"
-#include "tests/sim/scenario.h"
-#include "tests/sim/scenarios/euroc/euroc_scenario.h"
-
-#ifndef EXOMAP_SIM_SCENARIOS_DIR
-#define EXOMAP_SIM_SCENARIOS_DIR "tests/sim/scenarios"
-#endif
+#include "sim/changes.h"
+#include "sim/euroc_scenario.h"
+#include "sim/import/top_view.h"
+#include "sim/scenario.h"
+#include "sim/scenario_catalog.h"
+#include "sim/sim_usage.h"
 
 namespace {
 
 using namespace exomap;
+namespace fs = std::filesystem;
 
+// Reports a failed command on stderr; returns 2 for a bad or missing input, else 1.
 int Fail(const core::Status& s) {
   std::cerr << "exomap-sim: " << s.ToString() << "\n";
   return s.code() == core::StatusCode::kInvalidArgument || s.code() == core::StatusCode::kNotFound
@@ -27,6 +29,8 @@ int Fail(const core::Status& s) {
              : 1;
 }
 
+// The world of `world_path` with the changes of `changes_path` (if any) applied; `before`
+// receives the world without them.
 core::StatusOr<sim::World> WorldWithChanges(const std::string& world_path,
                                             const std::string& changes_path, sim::World* before) {
   auto world = sim::LoadWorldYaml(world_path);
@@ -38,10 +42,11 @@ core::StatusOr<sim::World> WorldWithChanges(const std::string& world_path,
   return sim::ApplyChanges(*world, *changes);
 }
 
-int RunEurocCmd(const std::string& scenarios, const std::string& data, const std::string& out,
+// `exomap-sim scenario euroc`: the six EuRoC flights of `scenarios`/euroc on the real data.
+int RunEurocCmd(const fs::path& scenarios, const std::string& data, const std::string& out,
                 uint64_t seed) {
   sim::EurocRunOptions o;
-  o.scenario_dir = std::filesystem::path(scenarios) / "euroc";
+  o.scenario_dir = scenarios / "euroc";
   o.data_dir = data;
   o.seed = seed;
   auto run = sim::RunEurocScenario(o, out);
@@ -56,12 +61,33 @@ int RunEurocCmd(const std::string& scenarios, const std::string& data, const std
   return 0;
 }
 
-int RunScenarioCmd(const std::string& name, const std::string& scenarios, const std::string& out,
-                   uint64_t seed, const std::string& data) {
-  if (name == "euroc") return RunEurocCmd(scenarios, data, out, seed);
-  std::filesystem::path dir = name;
-  if (!std::filesystem::exists(dir / "scenario.yaml"))
-    dir = std::filesystem::path(scenarios) / name;
+// "human, exo, planning-demo (in DIR)": the scenarios `where` holds, or why none were found.
+std::string ScenarioListing(const core::StatusOr<fs::path>& where) {
+  if (!where.ok()) return where.status().message();
+  std::string names;
+  for (const std::string& name : sim::ListScenarios(*where)) {
+    names += (names.empty() ? "" : ", ") + name;
+  }
+  return (names.empty() ? "none" : names) + " (in " + where->string() + ")";
+}
+
+// `exomap-sim scenario NAME`: NAME is a folder holding scenario.yaml, or a scenario of the
+// scenarios folder (the --scenarios flag, else the one found next to the binary).
+int RunScenarioCmd(const std::string& name, const std::string& scenarios_flag,
+                   const fs::path& executable, const std::string& out, uint64_t seed,
+                   const std::string& data) {
+  fs::path dir = name;
+  if (!fs::exists(dir / "scenario.yaml")) {
+    const auto where = sim::FindScenarioDir(scenarios_flag, executable);
+    if (!where.ok()) return sim::UsageError(where.status().message());
+    const std::vector<std::string> known = sim::ListScenarios(*where);
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      return sim::UsageError("no scenario '" + name + "'; the scenarios are: " +
+                             ScenarioListing(where) + " (see `exomap-sim scenario --help`)");
+    }
+    if (name == "euroc") return RunEurocCmd(*where, data, out, seed);
+    dir = *where / name;
+  }
   auto spec = sim::LoadScenario(dir);
   if (!spec.ok()) return Fail(spec.status());
   auto run = sim::RunScenario(*spec, seed, out);
@@ -76,6 +102,7 @@ int RunScenarioCmd(const std::string& name, const std::string& scenarios, const 
   return 0;
 }
 
+// `exomap-sim walk`: one walk in a world, written as a bundle with ground truth.
 int RunWalkCmd(const std::string& world_path, const std::string& walk_path,
                const std::string& changes_path, uint64_t seed, const std::string& out,
                const std::string& name, int width, int height, bool stereo) {
@@ -100,6 +127,7 @@ int RunWalkCmd(const std::string& world_path, const std::string& walk_path,
   return 0;
 }
 
+// `exomap-sim render-map`: the world (and a walk) drawn from above as PNG.
 int RunRenderMapCmd(const std::string& world_path, const std::string& walk_path,
                     const std::string& changes_path, const std::string& out) {
   sim::World before;
@@ -124,24 +152,43 @@ int RunRenderMapCmd(const std::string& world_path, const std::string& walk_path,
   return 0;
 }
 
+// The value of --scenarios on the command line ("" when absent), read before parsing so that
+// --help can list the scenarios of that folder.
+std::string ScenariosFlag(int argc, char** argv) {
+  const std::string flag = "--scenarios";
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == flag && i + 1 < argc) return argv[i + 1];
+    if (arg.rfind(flag + "=", 0) == 0) return arg.substr(flag.size() + 1);
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  const fs::path executable = sim::ExecutablePath(argv[0]);
+  const std::string listing =
+      ScenarioListing(sim::FindScenarioDir(ScenariosFlag(argc, argv), executable));
   CLI::App app{"exomap-sim: simulated exoskeleton sessions with ground truth"};
   app.require_subcommand(1);
-  std::string name, out, scenarios = EXOMAP_SIM_SCENARIOS_DIR, world, walk, changes;
+  app.set_version_flag("--version", "exomap-sim " EXOMAP_VERSION);
+  app.footer("Scenarios: " + listing);
+  std::string name, out, scenarios, world, walk, changes;
   std::string session_name = "sim walk";
   std::string data = EXOMAP_DATA_DIR;  // the real-data folder the build was configured with
   uint64_t seed = 1;
   int width = 640, height = 480;
   bool stereo = false;
 
-  auto* sc = app.add_subcommand("scenario", "run a scenario of tests/sim/scenarios/");
-  sc->add_option("name", name, "scenario name (planning-demo, human, exo) or its folder")
+  auto* sc = app.add_subcommand("scenario", "run a scenario: " + listing);
+  sc->add_option("name", name, "a scenario of the scenarios folder, or a folder with scenario.yaml")
       ->required();
   sc->add_option("--out", out, "output directory")->required();
   sc->add_option("--seed", seed, "random seed");
-  sc->add_option("--scenarios", scenarios, "folder holding the scenario folders");
+  sc->add_option("--scenarios", scenarios,
+                 "folder holding the scenario folders (default: scenarios/ next to exomap-sim, "
+                 "else ../share/exomap/scenarios from it)");
   sc->add_option("--data", data, "euroc: folder with euroc_groundtruth/ and euroc_estimates/")
       ->capture_default_str();
 
@@ -162,9 +209,13 @@ int main(int argc, char** argv) {
   rm->add_option("--changes", changes, "change list YAML applied first");
   rm->add_option("--out", out, "PNG file")->required();
 
-  CLI11_PARSE(app, argc, argv);
   try {
-    if (sc->parsed()) return RunScenarioCmd(name, scenarios, out, seed, data);
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return sim::ExitOnParseError(app, e);
+  }
+  try {
+    if (sc->parsed()) return RunScenarioCmd(name, scenarios, executable, out, seed, data);
     if (wk->parsed()) {
       return RunWalkCmd(world, walk, changes, seed, out, session_name, width, height, stereo);
     }

@@ -1,10 +1,10 @@
-#include "tests/sim/ground_truth.h"
+#include "sim/ground_truth.h"
 
 #include <algorithm>
 
 #include "core/io/ply.h"
-#include "tests/sim/changes.h"
-#include "tests/sim/mesh.h"
+#include "sim/changes.h"
+#include "sim/mesh.h"
 
 namespace exomap::sim {
 

@@ -9,8 +9,8 @@
 #include <filesystem>
 
 #include "core/common/status.h"
-#include "tests/sim/session_sim.h"
-#include "tests/sim/world.h"
+#include "sim/session_sim.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 

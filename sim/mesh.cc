@@ -1,4 +1,4 @@
-#include "tests/sim/mesh.h"
+#include "sim/mesh.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "tests/sim/world.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 

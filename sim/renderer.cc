@@ -1,4 +1,4 @@
-#include "tests/sim/renderer.h"
+#include "sim/renderer.h"
 
 #include <embree3/rtcore.h>
 

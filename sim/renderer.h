@@ -16,9 +16,9 @@
 
 #include "core/common/status.h"
 #include "core/session/session.h"
-#include "tests/sim/mesh.h"
-#include "tests/sim/texture.h"
-#include "tests/sim/world.h"
+#include "sim/mesh.h"
+#include "sim/texture.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 

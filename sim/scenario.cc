@@ -1,4 +1,4 @@
-#include "tests/sim/scenario.h"
+#include "sim/scenario.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include "client/bundle/bundle.h"
-#include "tests/sim/changes.h"
-#include "tests/sim/renderer.h"
+#include "sim/changes.h"
+#include "sim/renderer.h"
 
 namespace exomap::sim {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 // Scenarios: a world plus walks and change files, run as a sequence of sessions.
 //
-// scenario.yaml (in tests/sim/scenarios/<name>/):
+// scenario.yaml (in sim/scenarios/<name>/):
 //   world: world.yaml
 //   sessions:                  # in upload order
 //     - {name: s1, walk: walk1.yaml, day: 1, area: 1}
@@ -22,9 +22,9 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "tests/sim/ground_truth.h"
-#include "tests/sim/session_sim.h"
-#include "tests/sim/walk.h"
+#include "sim/ground_truth.h"
+#include "sim/session_sim.h"
+#include "sim/walk.h"
 
 namespace exomap::sim {
 

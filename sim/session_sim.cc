@@ -1,4 +1,4 @@
-#include "tests/sim/session_sim.h"
+#include "sim/session_sim.h"
 
 #include <chrono>
 #include <cmath>

@@ -21,10 +21,10 @@
 
 #include "core/common/status.h"
 #include "core/session/session.h"
-#include "tests/sim/renderer.h"
-#include "tests/sim/tum_io.h"
-#include "tests/sim/walk.h"
-#include "tests/sim/world.h"
+#include "sim/renderer.h"
+#include "sim/tum_io.h"
+#include "sim/walk.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 

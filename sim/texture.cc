@@ -1,4 +1,4 @@
-#include "tests/sim/texture.h"
+#include "sim/texture.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "tests/sim/textures_photo.h"
+#include "sim/textures_photo.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,4 +1,4 @@
-#include "tests/sim/walk.h"
+#include "sim/walk.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <queue>
 
-#include "tests/sim/mesh.h"
+#include "sim/mesh.h"
 
 namespace exomap::sim {
 namespace {

@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "tests/sim/tum_io.h"
-#include "tests/sim/world.h"
+#include "sim/tum_io.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 

@@ -12,16 +12,8 @@ include(GoogleTest)
 # FIXTURE_BAG_TESTS: tests that also need the ROS 2 bags tests/import/fixtures generates
 # from it (node and its npm packages): labels `data` and `fixture_bags`.
 
-# The real-data folder: the public recordings and maps the data tests, the benchmarks and
-# exomap-sim read (not shipped; docs/benchmarks.md, "Real data"). Every test and benchmark
-# gets it as the compile definition EXOMAP_DATA_DIR (absolute and normalised: CMake makes a
-# relative -D value absolute from the working directory, any other relative value is taken
-# from the source tree), exomap-sim as the default of --data, and deploy/test.sh reads it
-# from build/tests/data_dir.txt.
-set(EXOMAP_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
-  "Folder of the real recordings the data tests and benchmarks read (docs/benchmarks.md)")
-get_filename_component(EXOMAP_DATA_DIR_ABS "${EXOMAP_DATA_DIR}" ABSOLUTE
-  BASE_DIR "${CMAKE_SOURCE_DIR}")
+# The real-data folder (EXOMAP_DATA_DIR_ABS, set in the top-level CMakeLists.txt):
+# deploy/test.sh reads where the data tests look from build/tests/data_dir.txt.
 file(WRITE "${CMAKE_BINARY_DIR}/tests/data_dir.txt" "${EXOMAP_DATA_DIR_ABS}\n")
 
 # One main for every test executable (tests/gtest_main.cc): a test that skipped itself exits

@@ -1,7 +1,7 @@
 #pragma once
 // A small generator of valid test sessions: a few keyframes of a textured synthetic room,
 // so that tests and the quickstart need no external data. (The realistic simulator is
-// tests/sim/.)
+// sim/.)
 
 #include <cstdint>
 #include <string>

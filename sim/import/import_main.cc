@@ -8,10 +8,10 @@
 
 #include <iostream>
 
-#include "tests/sim/import/occupancy_import.h"
-#include "tests/sim/import/sdf_import.h"
-#include "tests/sim/import/top_view.h"
-#include "tests/sim/world.h"
+#include "sim/import/occupancy_import.h"
+#include "sim/import/sdf_import.h"
+#include "sim/import/top_view.h"
+#include "sim/world.h"
 
 namespace {
 

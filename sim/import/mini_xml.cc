@@ -1,4 +1,4 @@
-#include "tests/sim/import/mini_xml.h"
+#include "sim/import/mini_xml.h"
 
 #include <cctype>
 

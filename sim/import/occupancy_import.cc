@@ -1,4 +1,4 @@
-#include "tests/sim/import/occupancy_import.h"
+#include "sim/import/occupancy_import.h"
 
 #include <algorithm>
 #include <cctype>
@@ -7,7 +7,7 @@
 #include <sstream>
 #include <utility>
 
-#include "tests/sim/import/place_labels.h"
+#include "sim/import/place_labels.h"
 
 namespace exomap::sim {
 namespace {

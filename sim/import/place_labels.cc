@@ -1,4 +1,4 @@
-#include "tests/sim/import/place_labels.h"
+#include "sim/import/place_labels.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,4 +1,4 @@
-#include "tests/sim/import/sdf_import.h"
+#include "sim/import/sdf_import.h"
 
 #include <algorithm>
 #include <cctype>
@@ -9,8 +9,8 @@
 #include <set>
 #include <sstream>
 
-#include "tests/sim/import/mini_xml.h"
-#include "tests/sim/import/place_labels.h"
+#include "sim/import/mini_xml.h"
+#include "sim/import/place_labels.h"
 
 namespace exomap::sim {
 namespace {

@@ -1,4 +1,4 @@
-#include "tests/sim/import/top_view.h"
+#include "sim/import/top_view.h"
 
 #include <algorithm>
 #include <cmath>

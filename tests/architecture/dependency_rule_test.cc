@@ -1,5 +1,7 @@
 // The layering of docs/architecture.md: core/ never includes gRPC, protobuf or SQLite;
-// storage/ never includes gRPC or protobuf. Scans every source file's #include lines.
+// storage/ never includes gRPC or protobuf; the simulator sim/ is a tool on top of core/ (and
+// the client's bundle writer) that never includes the server, the store or the tests.
+// Scans every source file's #include lines.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -38,6 +40,11 @@ TEST(DependencyRuleTest, CoreKnowsNothingOfGrpcProtobufOrSqlite) {
 TEST(DependencyRuleTest, StorageKnowsNothingOfGrpcOrProtobuf) {
   const std::regex forbidden(R"(grpc|protobuf|\.pb\.h|exomap/v1|server/|client/)");
   EXPECT_THAT(ForbiddenIncludes("storage", forbidden), ::testing::IsEmpty());
+}
+
+TEST(DependencyRuleTest, SimUsesNeitherServerNorStorageNorTests) {
+  const std::regex forbidden(R"(grpc|protobuf|\.pb\.h|sqlite|exomap/v1|server/|storage/|"tests/)");
+  EXPECT_THAT(ForbiddenIncludes("sim", forbidden), ::testing::IsEmpty());
 }
 
 TEST(DependencyRuleTest, TheRuleDetectsAViolation) {

@@ -36,10 +36,10 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
-#include "tests/sim/changes.h"
-#include "tests/sim/mesh.h"
-#include "tests/sim/scenario.h"
-#include "tests/sim/tum_io.h"
+#include "sim/changes.h"
+#include "sim/mesh.h"
+#include "sim/scenario.h"
+#include "sim/tum_io.h"
 
 namespace exomap {
 namespace {
@@ -199,7 +199,7 @@ core::StatusOr<Eigen::Isometry3d> FirstWorldTMap(const std::filesystem::path& ou
 core::StatusOr<ScenarioData> Prepare(const std::string& name, uint64_t seed,
                                      const std::filesystem::path& out, bool reuse) {
   auto spec =
-      sim::LoadScenario(std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios" / name);
+      sim::LoadScenario(std::filesystem::path(EXOMAP_SOURCE_DIR) / "sim/scenarios" / name);
   if (!spec.ok()) return spec.status();
   auto worlds = WorldsDuring(*spec);
   if (!worlds.ok()) return worlds.status();

@@ -48,7 +48,7 @@
 #include "import/euroc_rig.h"
 #include "tests/core/merge/merge_test_world.h"
 #include "tests/missing_data.h"
-#include "tests/sim/tum_io.h"
+#include "sim/tum_io.h"
 
 namespace exomap::core {
 namespace {

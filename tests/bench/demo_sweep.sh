@@ -8,7 +8,7 @@
 # scenario.json (`exomap plan --json`). Then it reads, per seed: the three paths' lengths
 # and the places they pass, the removed / added voxels of versions 2 and 3 (the daemon's
 # "map layers of version N" line), and whether the footprint of the obstacle s2 adds and s3
-# takes away (from the scenario's change files under tests/sim/scenarios/) is free again in
+# takes away (from the scenario's change files under sim/scenarios/) is free again in
 # version 3's exported traversability grid (`exomap export elevation`).
 #
 # The footprint is placed in the map frame through the merged poses of the vertices near
@@ -42,7 +42,7 @@ RUN=1
 WORK=/tmp/exomap-demo-sweep
 REPO=$(cd "$(dirname "$0")/../.." && pwd)
 BIN=${EXOMAP_BUILD_DIR:-$REPO/build}/bin
-SCENARIO_DEF=$REPO/tests/sim/scenarios/planning-demo
+SCENARIO_DEF=$REPO/sim/scenarios/planning-demo
 while [ $# -gt 0 ]; do
   case "$1" in
     --seeds) SEEDS=$2; shift 2 ;;

@@ -17,7 +17,7 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
-#include "tests/sim/tum_io.h"
+#include "sim/tum_io.h"
 
 namespace exomap::core::merge {
 namespace {

@@ -9,15 +9,15 @@
 #include <filesystem>
 #include <memory>
 
-#include "tests/sim/renderer.h"
-#include "tests/sim/session_sim.h"
-#include "tests/sim/world.h"
+#include "sim/renderer.h"
+#include "sim/session_sim.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 namespace {
 
 const std::filesystem::path kWorld =
-    std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/euroc/world.yaml";
+    std::filesystem::path(EXOMAP_SOURCE_DIR) / "sim/scenarios/euroc/world.yaml";
 
 // The EuRoC room (furnished, ~9 x 8 m) loaded once per process.
 const World& RoomWorld() {

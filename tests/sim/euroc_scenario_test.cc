@@ -1,4 +1,4 @@
-#include "tests/sim/scenarios/euroc/euroc_scenario.h"
+#include "sim/euroc_scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 
 #include "core/io/ply.h"
 #include "tests/missing_data.h"
-#include "tests/sim/changes.h"
-#include "tests/sim/world.h"
+#include "sim/changes.h"
+#include "sim/world.h"
 #include "tests/temp_dir.h"
 
 namespace exomap::sim {
@@ -20,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const fs::path kData = exomap::testing::RealData();
-const fs::path kScenario = fs::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/euroc";
+const fs::path kScenario = fs::path(EXOMAP_SOURCE_DIR) / "sim/scenarios/euroc";
 using exomap::testing::ScratchDir;  // tests/temp_dir.h: removed when the test exits
 
 // Skips the calling test, saying why, when the real-data folder (EXOMAP_DATA_DIR, see

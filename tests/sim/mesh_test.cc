@@ -1,4 +1,4 @@
-#include "tests/sim/mesh.h"
+#include "sim/mesh.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "tests/sim/ground_truth.h"
+#include "sim/ground_truth.h"
 
 namespace exomap::sim {
 namespace {

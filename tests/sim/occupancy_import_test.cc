@@ -1,4 +1,4 @@
-#include "tests/sim/import/occupancy_import.h"
+#include "sim/import/occupancy_import.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <sstream>
 
 #include "tests/missing_data.h"
-#include "tests/sim/import/place_labels.h"
-#include "tests/sim/world.h"
+#include "sim/import/place_labels.h"
+#include "sim/world.h"
 
 namespace exomap::sim {
 namespace {
@@ -139,7 +139,7 @@ TEST(OccupancyImportTest, WillowBuildingImportsWithLabels) {
   const std::string missing = exomap::testing::MissingData({pgm});
   if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the Willow import";
   OccupancyImportOptions opt;
-  opt.labels = std::filesystem::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/willow/labels.yaml";
+  opt.labels = std::filesystem::path(EXOMAP_SOURCE_DIR) / "sim/scenarios/willow/labels.yaml";
   opt.min_component_cells = 4;
   opt.occupied_threshold = 0.4;  // this map's walls are grey (docs/simulator.md)
   auto res = ImportOccupancyMap(pgm, opt);

@@ -1,4 +1,4 @@
-#include "tests/sim/renderer.h"
+#include "sim/renderer.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <opencv2/features2d.hpp>
 
-#include "tests/sim/session_sim.h"
+#include "sim/session_sim.h"
 #include "tests/sim/sim_test_world.h"
 
 namespace exomap::sim {

@@ -1,4 +1,4 @@
-#include "tests/sim/scenario.h"
+#include "sim/scenario.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "client/bundle/bundle.h"
 #include "core/io/ply.h"
-#include "tests/sim/changes.h"
+#include "sim/changes.h"
 #include "tests/sim/sim_test_world.h"
 #include "tests/temp_dir.h"
 

@@ -1,4 +1,4 @@
-#include "tests/sim/import/sdf_import.h"
+#include "sim/import/sdf_import.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,8 @@
 #include <fstream>
 
 #include "tests/missing_data.h"
-#include "tests/sim/import/mini_xml.h"
-#include "tests/sim/world.h"
+#include "sim/import/mini_xml.h"
+#include "sim/world.h"
 #include "tests/temp_dir.h"
 
 namespace exomap::sim {
@@ -144,7 +144,7 @@ TEST(SdfImportTest, Turtlebot3HouseImportsWallsFurnitureAndLabels) {
   const std::string missing = exomap::testing::MissingData({world});
   if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the house import";
   SdfImportOptions opt;
-  opt.labels = fs::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/house/labels.yaml";
+  opt.labels = fs::path(EXOMAP_SOURCE_DIR) / "sim/scenarios/house/labels.yaml";
   auto res = ImportSdfWorld(world, opt);
   ASSERT_TRUE(res.ok()) << res.status().ToString();
   EXPECT_TRUE(ValidateWorld(res->world).ok()) << ValidateWorld(res->world).ToString();

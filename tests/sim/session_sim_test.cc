@@ -1,4 +1,4 @@
-#include "tests/sim/session_sim.h"
+#include "sim/session_sim.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 
 #include "client/bundle/bundle.h"
 #include "core/io/ply.h"
-#include "tests/sim/mesh.h"
-#include "tests/sim/scenario.h"
+#include "sim/mesh.h"
+#include "sim/scenario.h"
 #include "tests/sim/sim_test_world.h"
 #include "tests/temp_dir.h"
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "tests/sim/world.h"
+#include "sim/world.h"
 
 namespace exomap::sim::testing {
 

@@ -1,6 +1,6 @@
 // Surface textures do not repeat: places a tile apart, and different surfaces with the same
 // texture, look different, while the same inputs always give the same colours.
-#include "tests/sim/texture.h"
+#include "sim/texture.h"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/sim/mesh.h"
+#include "sim/mesh.h"
 #include "tests/temp_dir.h"
 
 namespace exomap::sim {

@@ -1,4 +1,4 @@
-#include "tests/sim/textures_photo.h"
+#include "sim/textures_photo.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tests/missing_data.h"
-#include "tests/sim/renderer.h"
-#include "tests/sim/texture.h"
-#include "tests/sim/world.h"
+#include "sim/renderer.h"
+#include "sim/texture.h"
+#include "sim/world.h"
 #include "tests/temp_dir.h"
 
 namespace exomap::sim {

@@ -1,4 +1,4 @@
-#include "tests/sim/tum_io.h"
+#include "sim/tum_io.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-#include "tests/sim/world.h"
+#include "sim/world.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "tests/sim/changes.h"
+#include "sim/changes.h"
 #include "tests/sim/sim_test_world.h"
 #include "tests/temp_dir.h"
 

@@ -1,4 +1,4 @@
-// The `exo` scenario (tests/sim/scenarios/exo): five sessions, each covering another part of
+// The `exo` scenario (sim/scenarios/exo): five sessions, each covering another part of
 // an office/lab floor with overlaps between them, merged one after another must end as one
 // connected map that agrees with the ground truth. Rendered at 320x240 to stay quick.
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
-#include "tests/sim/scenario.h"
+#include "sim/scenario.h"
 
 namespace exomap::core::merge {
 namespace {
@@ -52,7 +52,7 @@ void PrintEdgeErrors(const MapState& state, const std::vector<std::string>& ids,
 
 TEST(ExoScenarioMergeTest, FiveSessionsMergeIntoOneConnectedMap) {
   const auto start = std::chrono::steady_clock::now();
-  auto spec = sim::LoadScenario(fs::path(EXOMAP_SOURCE_DIR) / "tests/sim/scenarios/exo");
+  auto spec = sim::LoadScenario(fs::path(EXOMAP_SOURCE_DIR) / "sim/scenarios/exo");
   ASSERT_TRUE(spec.ok()) << spec.status().ToString();
   ASSERT_EQ(spec->sessions.size(), 5u);
   auto world = sim::LoadWorldYaml(spec->world);

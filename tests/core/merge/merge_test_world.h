@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "storage/sqlite_store.h"
-#include "tests/sim/renderer.h"
-#include "tests/sim/session_sim.h"
+#include "sim/renderer.h"
+#include "sim/session_sim.h"
 #include "tests/sim/sim_test_world.h"
-#include "tests/sim/walk.h"
+#include "sim/walk.h"
 
 namespace exomap::core::merge::testing {
 

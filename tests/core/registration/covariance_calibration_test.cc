@@ -17,7 +17,7 @@ namespace {
 using testing::MakePose;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
-// The simulator's axial depth noise (tests/sim/renderer.h), metres at depth z.
+// The simulator's axial depth noise (sim/renderer.h), metres at depth z.
 double KinectDepthSigma(double z) { return 0.0012 + 0.0019 * (z - 0.4) * (z - 0.4); }
 
 // A textured plane seen by the candidate camera, with noisy depth and its features.

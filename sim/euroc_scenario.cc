@@ -1,4 +1,4 @@
-#include "tests/sim/scenarios/euroc/euroc_scenario.h"
+#include "sim/euroc_scenario.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 
 #include "client/bundle/bundle.h"
-#include "tests/sim/changes.h"
-#include "tests/sim/ground_truth.h"
-#include "tests/sim/renderer.h"
-#include "tests/sim/session_sim.h"
+#include "sim/changes.h"
+#include "sim/ground_truth.h"
+#include "sim/renderer.h"
+#include "sim/session_sim.h"
 
 namespace exomap::sim {
 namespace {

@@ -10,8 +10,8 @@
 
 #include "core/common/status.h"
 #include "core/session/session.h"
-#include "tests/sim/scenario.h"
-#include "tests/sim/tum_io.h"
+#include "sim/scenario.h"
+#include "sim/tum_io.h"
 
 namespace exomap::sim {
 
