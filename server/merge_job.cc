@@ -2,9 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <exception>
 
+#include "core/common/stopwatch.h"
 #include "server/client_text.h"
 #include "server/snapshot_loader.h"
 
@@ -22,12 +22,6 @@ MergeProgressEvent Event(const std::string& id, const std::string& stage, double
   e.fraction = fraction;
   e.state = SessionState::kMerging;
   return e;
-}
-
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 // One line a merge: what the layer update did and how long each stage took, with the
@@ -108,7 +102,7 @@ void MergeJob::PublishHead(const std::string& kind, const std::string& session_i
 
 bool MergeJob::Commit(const std::string& session_id, pipeline::MergeOutcome& outcome,
                       ProgressBoard& board, double* seconds) {
-  const Clock::time_point start = Clock::now();
+  const core::Stopwatch watch;
   const merge::MergeResult& result = outcome.result;
   core::Status committed =
       maps_->CommitVersion(result.state, session_id, result.session_state, result.session_reason,
@@ -117,7 +111,7 @@ bool MergeJob::Commit(const std::string& session_id, pipeline::MergeOutcome& out
     Reject(session_id, "cannot commit: " + committed.message(), board);
     return false;
   }
-  *seconds = SecondsSince(start);
+  *seconds = watch.Seconds();
   for (const std::string& linked : result.linked_sessions) {
     core::Status s = store_->SetSessionState(linked, SessionState::kMerged, "");
     if (!s.ok()) spdlog::error("cannot mark {} merged: {}", linked, s.message());

@@ -1,22 +1,16 @@
 #include "core/merge/intra_session_loops.h"
 
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <optional>
 
 #include "core/common/parallel.h"
+#include "core/common/stopwatch.h"
 #include "core/merge/merge_candidates.h"
 
 namespace exomap::core::merge {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 Status CheckLoopOptions(const IntraSessionLoopOptions& o) {
   if (o.top_k < 1) return InvalidArgument("loops.top_k must be at least 1");
@@ -73,14 +67,14 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
   std::vector<std::vector<CandidateRef>> proposals(pending.size());
   for (size_t i = 0; i < pending.size(); ++i) {
     const PendingKeyframe& kf = pending[i];
-    auto t = Clock::now();
+    Stopwatch watch;
     auto results = own.Query(kf.bow, o.top_k,
                              recognition::QueryFilter::IntraSession(0, kf.timestamp, kf.vertex_id,
                                                                     o.min_time_gap_s,
                                                                     o.min_vertex_gap));
     if (!results.ok()) return results.status();
     EXOMAP_RETURN_IF_ERROR(own.Add(0, kf.vertex_id, kf.timestamp, kf.bow));
-    diagnostics->seconds.loop_recognition += SecondsSince(t);
+    diagnostics->seconds.loop_recognition += watch.Seconds();
     for (const recognition::QueryResult& r : *results) {
       if (r.score >= o.min_bow_score) proposals[i].push_back({&session, r.vertex_id});
     }
@@ -91,7 +85,7 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
   std::vector<RegistrationTally> tallies(pending.size());
   std::mutex progress_mutex;
   size_t done = 0;
-  const auto t = Clock::now();
+  const Stopwatch watch;
   EXOMAP_RETURN_IF_ERROR(ParallelFor(pending.size(), options.workers, [&](size_t i) {
     Status status = Status::Ok();
     if (!proposals[i].empty()) {
@@ -104,7 +98,7 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
     if (progress) progress("loops", static_cast<double>(done++) / pending.size());
     return status;
   }));
-  diagnostics->seconds.loop_registration += SecondsSince(t);
+  diagnostics->seconds.loop_registration += watch.Seconds();
   for (size_t i = 0; i < pending.size(); ++i) {
     diagnostics->loop_registrations_attempted += tallies[i].attempted;
     diagnostics->loop_registrations_accepted += tallies[i].accepted;

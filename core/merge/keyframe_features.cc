@@ -1,11 +1,11 @@
 #include "core/merge/keyframe_features.h"
 
-#include <chrono>
 #include <exception>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/common/parallel.h"
+#include "core/common/stopwatch.h"
 #include "core/recognition/bow_vector.h"
 
 namespace exomap::core::merge {
@@ -147,7 +147,7 @@ StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::s
                                                const recognition::Vocabulary* vocabulary,
                                                const FeatureOptions& options,
                                                const ProgressCallback& progress) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   std::string why;
   if (!options.orb.IsValid(&why)) return InvalidArgument("ORB options: " + why);
   if (!options.sift.IsValid(&why)) return InvalidArgument("SIFT options: " + why);
@@ -167,7 +167,7 @@ StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::s
     return status;
   }));
   FeatureStats stats = Sum(per_keyframe);
-  stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  stats.seconds = watch.Seconds();
   return stats;
 }
 

@@ -1,8 +1,8 @@
 #include "core/merge/map_merger.h"
 
 #include <algorithm>
-#include <chrono>
 
+#include "core/common/stopwatch.h"
 #include "core/merge/intra_session_loops.h"
 #include "core/merge/merge_candidates.h"
 #include "core/merge/merge_graph.h"
@@ -10,12 +10,6 @@
 
 namespace exomap::core::merge {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string DisconnectedReason(const MergeDiagnostics& d, size_t merged_sessions) {
   return "no keyframe registered against the " + std::to_string(merged_sessions) +
@@ -80,7 +74,7 @@ StatusOr<std::vector<MapCandidate>> MapMerger::QueryCandidates(const recognition
 StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& previous,
                                        const std::string& session_id, const MergeOptions& options,
                                        const ProgressCallback& progress) const {
-  const auto start = Clock::now();
+  const Stopwatch since_start;
   if (!database_) return FailedPrecondition("the merger has no vocabulary: call Rebuild first");
   if (sessions_ != previous.sessions) {
     return FailedPrecondition("the keyframe index does not hold the sessions of map version " +
@@ -111,14 +105,14 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
     return InvalidArgument("session " + session_id + " has no vertices");
   d.keyframes = static_cast<int>(header->vertices.size());
 
-  auto t = Clock::now();
+  Stopwatch watch;
   auto features =
       ComputeKeyframeFeatures(store, session_id, vocabulary_.get(), options.features, progress);
   if (!features.ok()) return features.status();
   auto pending = LoadBowVectors(store, *header, &d.keyframes_without_bow);
   if (!pending.ok()) return pending.status();
   result.pending = std::move(*pending);
-  d.seconds.features = SecondsSince(t);
+  d.seconds.features = watch.Seconds();
 
   auto loops = FindIntraSessionLoops(store, *header, result.pending, vocabulary_->num_words(),
                                      options, &d, progress);
@@ -129,13 +123,13 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   next.sessions = previous.sessions;
   next.sessions.push_back(session_id);
   if (previous.sessions.empty()) {  // the first session defines the map frame
-    t = Clock::now();
+    watch.Restart();
     auto graph = OptimiseFirstSession(*header, *loops, options);
     if (!graph.ok()) return graph.status();
-    d.seconds.pose_graph = SecondsSince(t);
+    d.seconds.pose_graph = watch.Seconds();
     d.optimised = !graph->result.termination.empty();
     d.pose_graph = graph->result;
-    d.seconds.total = SecondsSince(start);
+    d.seconds.total = since_start.Seconds();
     if (!graph->accepted) {
       result.reason = graph->reason;
       result.session_state = SessionState::kRejected;
@@ -159,11 +153,11 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   }
   headers.emplace(session_id, *header);
 
-  t = Clock::now();
+  watch.Restart();
   auto edges = FindInterSessionEdges(store, *header, result.pending, *database_, sessions_, headers,
                                      options, &d, progress);
   if (!edges.ok()) return edges.status();
-  d.seconds.registration = SecondsSince(t) - d.seconds.recognition;  // loading + PnP
+  d.seconds.registration = watch.Seconds() - d.seconds.recognition;  // loading + PnP
   edges = KeepConsistentEdges(*edges, previous, *header, static_cast<int>(result.pending.size()),
                               options.consistency, &d.edges_inconsistent);
   if (!edges.ok()) return edges.status();
@@ -177,14 +171,14 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   edges->insert(edges->end(), loops->begin(), loops->end());
 
   if (progress) progress("optimisation", 0.0);
-  t = Clock::now();
+  watch.Restart();
   auto graph = OptimiseMergedGraph(next.sessions, headers, previous, *edges, options);
   if (!graph.ok()) return graph.status();
-  d.seconds.pose_graph = SecondsSince(t);
+  d.seconds.pose_graph = watch.Seconds();
   d.optimised = graph->accepted || !graph->result.termination.empty();
   d.pose_graph = graph->result;
   if (progress) progress("optimisation", 1.0);
-  d.seconds.total = SecondsSince(start);
+  d.seconds.total = since_start.Seconds();
   if (!graph->accepted) {
     result.reason = graph->reason;
     result.session_state = SessionState::kRejected;

@@ -1,11 +1,11 @@
 #include "core/merge/merge_candidates.h"
 
 #include <Eigen/Cholesky>
-#include <chrono>
 #include <cmath>
 #include <mutex>
 
 #include "core/common/parallel.h"
+#include "core/common/stopwatch.h"
 #include "core/merge/keyframe_blobs.h"
 
 namespace exomap::core::merge {
@@ -106,10 +106,9 @@ Status RegisterKeyframe(SessionStore& store, const SessionHeader& query, const P
                         const std::vector<std::string>& db_sessions,
                         const std::map<std::string, SessionHeader>& headers,
                         const MergeOptions& options, KeyframeRegistration* out) {
-  const auto query_start = std::chrono::steady_clock::now();
+  const Stopwatch query_watch;
   auto results = database.Query(kf.bow, options.top_k, filter);
-  out->seconds_recognition =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - query_start).count();
+  out->seconds_recognition = query_watch.Seconds();
   if (!results.ok()) return results.status();
   std::vector<CandidateRef> candidates;
   for (const recognition::QueryResult& r : *results) {

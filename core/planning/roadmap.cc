@@ -1,8 +1,8 @@
 #include "core/planning/roadmap.h"
 
-#include <chrono>
 #include <cmath>
 
+#include "core/common/stopwatch.h"
 #include "core/planning/lattice_bridge.h"
 #include "core/planning/prm_builder.h"
 
@@ -45,16 +45,13 @@ Status CheckInputs(const NavigationGrid& grid, const terrain::ElevationMap* elev
   return Status::Ok();
 }
 
-double SecondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 }  // namespace
 
 StatusOr<std::unique_ptr<Roadmap>> Roadmap::Build(NavigationGrid grid,
                                                   const terrain::ElevationMap* elevation,
                                                   const PlannerOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   EXOMAP_RETURN_IF_ERROR(CheckInputs(grid, elevation, options));
   std::unique_ptr<Roadmap> roadmap(new Roadmap(std::move(grid), elevation, options));
   StatusOr<RoadmapGraph> graph = BuildPrmGraph(roadmap->grid_, roadmap->checker_, options);
@@ -64,7 +61,7 @@ StatusOr<std::unique_ptr<Roadmap>> Roadmap::Build(NavigationGrid grid,
   const int64_t bridges = roadmap->FinishGraph(std::move(milestones), std::move(edges));
   roadmap->stats_ = {static_cast<int64_t>(roadmap->graph_.milestones.size()),
                      roadmap->graph_.edge_count(), roadmap->graph_.component_count,
-                     SecondsSince(t0)};
+                     watch.Seconds()};
   roadmap->stats_.bridges = bridges;
   return roadmap;
 }

@@ -2,10 +2,10 @@
 // resamples only the changed regions.
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <random>
 
+#include "core/common/stopwatch.h"
 #include "core/planning/cell_sampler.h"
 #include "core/planning/prm_builder.h"
 #include "core/planning/roadmap.h"
@@ -38,7 +38,7 @@ bool Touches(const std::vector<Region>& regions, const Eigen::Vector2d& p) {
 StatusOr<std::unique_ptr<Roadmap>> Roadmap::Repaired(
     NavigationGrid new_grid, const terrain::ElevationMap* elevation,
     const std::vector<Region>& changed_regions) const {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   if (!(new_grid.grid == grid_.grid) ||
       static_cast<int64_t>(new_grid.free.size()) != grid_.grid.cell_count()) {
     return InvalidArgument("a roadmap is repaired on a grid of the same geometry; rebuild it");
@@ -118,7 +118,7 @@ StatusOr<std::unique_ptr<Roadmap>> Roadmap::Repaired(
   const int64_t bridges = out->FinishGraph(std::move(milestones), std::move(edges), std::move(lattice));
   out->stats_ = {static_cast<int64_t>(out->graph_.milestones.size()), out->graph_.edge_count(),
                  out->graph_.component_count,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                 watch.Seconds(),
                  kept_milestones, kept_edges, bridges};
   return out;
 }

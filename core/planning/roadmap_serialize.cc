@@ -1,9 +1,9 @@
 // Roadmap::Serialize / Deserialize: "EXRM", format 1, the grid geometry and footprint it
 // was built for, milestones (x, y, yaw as float64), edges (uint32 pairs); little-endian.
 
-#include <chrono>
 #include <cstring>
 
+#include "core/common/stopwatch.h"
 #include "core/planning/prm_builder.h"
 #include "core/planning/roadmap.h"
 
@@ -67,7 +67,7 @@ StatusOr<std::unique_ptr<Roadmap>> Roadmap::Deserialize(std::string_view bytes,
                                                         NavigationGrid grid,
                                                         const terrain::ElevationMap* elevation,
                                                         const PlannerOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 4) != 0) {
     return DataLoss("not a serialised roadmap (bad magic)");
   }
@@ -119,7 +119,7 @@ StatusOr<std::unique_ptr<Roadmap>> Roadmap::Deserialize(std::string_view bytes,
   roadmap->FinishGraph(std::move(milestones), std::move(edges));
   roadmap->stats_ = {static_cast<int64_t>(roadmap->graph_.milestones.size()),
                      roadmap->graph_.edge_count(), roadmap->graph_.component_count,
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()};
+                     watch.Seconds()};
   return roadmap;
 }
 

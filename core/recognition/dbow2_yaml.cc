@@ -3,9 +3,10 @@
 #include <zlib.h>
 
 #include <charconv>
-#include <chrono>
 #include <unordered_map>
 #include <vector>
+
+#include "core/common/stopwatch.h"
 
 namespace exomap::core::recognition {
 namespace {
@@ -101,7 +102,7 @@ enum class Layout { kUnknown, kDbow2, kEarlyDbow3 };
 
 StatusOr<Dbow2YamlResult> ParseDbow2YamlVocabulary(string_view text,
                                                    const Dbow2YamlOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   const size_t nodes_pos = text.find("nodes:");
   const size_t words_pos = text.find("words:");
   if (text.find("vocabulary:") == string_view::npos || nodes_pos == string_view::npos ||
@@ -205,13 +206,13 @@ StatusOr<Dbow2YamlResult> ParseDbow2YamlVocabulary(string_view text,
   result.vocabulary = std::move(voc).value();
   result.converted_from_early_dbow3 = layout == Layout::kEarlyDbow3;
   result.num_nodes = tree.parent.size() - 1;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = watch.Seconds();
   return result;
 }
 
 StatusOr<Dbow2YamlResult> LoadDbow2YamlVocabulary(const std::string& path,
                                                   const Dbow2YamlOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   gzFile f = gzopen(path.c_str(), "rb");  // also reads uncompressed files
   if (f == nullptr) return NotFound("cannot open vocabulary file " + path);
   std::string text;
@@ -229,7 +230,7 @@ StatusOr<Dbow2YamlResult> LoadDbow2YamlVocabulary(const std::string& path,
   if (!result.ok()) {
     return Status(result.status().code(), path + ": " + result.status().message());
   }
-  result->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result->seconds = watch.Seconds();
   return result;
 }
 

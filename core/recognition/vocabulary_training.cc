@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <chrono>
 #include <cmath>
 #include <random>
+
+#include "core/common/stopwatch.h"
 
 namespace exomap::core::recognition {
 namespace {
@@ -203,7 +204,7 @@ StatusOr<VocabularyTrainingResult> TrainVocabulary(const std::vector<cv::Mat>& i
                                                    const VocabularyTrainingOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) return InvalidArgument(why);
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   VocabularyTrainingResult result;
   size_t total = 0;
   for (size_t i = 0; i < images_descriptors.size(); ++i) {
@@ -234,7 +235,7 @@ StatusOr<VocabularyTrainingResult> TrainVocabulary(const std::vector<cv::Mat>& i
   result.vocabulary = std::move(voc).value();
   EXOMAP_RETURN_IF_ERROR(result.vocabulary.SetIdfWeights(images_descriptors));
   result.num_descriptors = total;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = watch.Seconds();
   return result;
 }
 

@@ -2,22 +2,16 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/features2d.hpp>
 
+#include "core/common/stopwatch.h"
 #include "core/registration/pose_refinement.h"
 
 namespace exomap::core::registration {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MsSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
 
 // Query-candidate correspondences with the candidate point in 3D.
 struct Correspondences {
@@ -274,25 +268,25 @@ RegistrationResult Register(const ImageFeatures& query, const PinholeCamera& que
                 "too few keypoints (" + std::to_string(d.query_keypoints) + " query, " +
                     std::to_string(d.candidate_keypoints) + " candidate)");
   }
-  auto t0 = Clock::now();
+  Stopwatch watch;
   StatusOr<std::vector<cv::DMatch>> matches = MatchFeatures(query, candidate, options);
   if (!matches.ok()) return Fail(r, RegistrationFailure::kPnpFailed, matches.status().message());
   d.matches = static_cast<int>(matches->size());
   const Correspondences all =
       Lift(*matches, query, candidate, candidate_depth, candidate_camera, options);
   d.matches_with_depth = static_cast<int>(all.points.size());
-  d.matching_ms = MsSince(t0);
+  d.matching_ms = watch.Milliseconds();
   if (d.matches_with_depth < options.min_matches) {
     return Fail(r, RegistrationFailure::kTooFewMatches,
                 "too few matches with depth: " + std::to_string(d.matches_with_depth) + " of " +
                     std::to_string(d.matches) + " (need " + std::to_string(options.min_matches) +
                     ")");
   }
-  t0 = Clock::now();
+  watch.Restart();
   Eigen::Isometry3d T;
   std::vector<int> inliers;
   Status s = RunRansac(all, query_camera, options, &T, &inliers);
-  d.pnp_ms = MsSince(t0);
+  d.pnp_ms = watch.Milliseconds();
   d.ransac_inliers = static_cast<int>(inliers.size());
   if (!s.ok()) return Fail(r, RegistrationFailure::kPnpFailed, s.message());
   if (d.ransac_inliers < options.min_inliers) {
@@ -300,7 +294,7 @@ RegistrationResult Register(const ImageFeatures& query, const PinholeCamera& que
                 "too few PnP-RANSAC inliers: " + std::to_string(d.ransac_inliers) + " (need " +
                     std::to_string(options.min_inliers) + ")");
   }
-  t0 = Clock::now();
+  watch.Restart();
   // Two rounds: refine on the RANSAC inliers, re-select inliers at the refined pose, refine.
   StatusOr<PoseRefinement> refined = FailedPrecondition("not run");
   Correspondences in;
@@ -320,7 +314,7 @@ RegistrationResult Register(const ImageFeatures& query, const PinholeCamera& que
     if (next == inliers || static_cast<int>(next.size()) < options.min_inliers) break;
     inliers = std::move(next);
   }
-  d.refine_ms = MsSince(t0);
+  d.refine_ms = watch.Milliseconds();
   if (!refined.ok()) return Fail(r, RegistrationFailure::kDegenerate, refined.status().message());
   d.inliers = static_cast<int>(in.points.size());
   d.rms_reprojection_px = refined->rms_px;

@@ -1,10 +1,10 @@
 #include "core/terrain/merged_elevation.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
+#include "core/common/stopwatch.h"
 #include "core/terrain/elevation_builder.h"
 #include "core/terrain/grid_lattice.h"
 #include "core/terrain/overhang_filter.h"
@@ -223,9 +223,6 @@ int64_t MergeCrops(const std::vector<std::vector<Eigen::Vector3f>>& crops, const
   return n;
 }
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // The smallest grid on the lattice of `grid` that covers both `grid` and `box`.
 GridGeometry GrownGrid(const GridGeometry& grid, const Eigen::AlignedBox2d& box) {
@@ -260,7 +257,7 @@ ElevationMap ResampleToGrid(const ElevationMap& map, const GridGeometry& grid) {
 ElevationMap BuildMergedElevationMap(const std::vector<Eigen::Vector3f>& points,
                                      const std::vector<PlaceCluster>& clusters,
                                      const TerrainOptions& options, ElevationBuildReport* report) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   ElevationBuildReport local;
   const Eigen::AlignedBox2d everything(Eigen::Vector2d::Constant(-kHuge), Eigen::Vector2d::Constant(kHuge));
   const auto crops = FilteredCrops(points, clusters, everything, options, &local);
@@ -274,7 +271,7 @@ ElevationMap BuildMergedElevationMap(const std::vector<Eigen::Vector3f>& points,
   const LatticeRange all{ox, oy, ox + map.grid.width - 1, oy + map.grid.height - 1};
   local.cells_written = MergeCrops(crops, all, options, map);
   ComputeTraversability(map, options);
-  local.seconds = SecondsSince(start);
+  local.seconds = watch.Seconds();
   if (report) *report = local;
   return map;
 }
@@ -283,7 +280,7 @@ void UpdateElevationRegion(ElevationMap& map, const std::vector<Eigen::Vector3f>
                            const Eigen::AlignedBox3d& changed,
                            const std::vector<PlaceCluster>& clusters,
                            const TerrainOptions& options, ElevationBuildReport* report) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   ElevationBuildReport local;
   if (changed.isEmpty()) {
     if (report) *report = local;
@@ -319,7 +316,7 @@ void UpdateElevationRegion(ElevationMap& map, const std::vector<Eigen::Vector3f>
                                 static_cast<int>(std::max<int64_t>(affected.y0 - oy - stride_cells, 0)),
                                 static_cast<int>(std::min<int64_t>(affected.x1 - ox + 1 + stride_cells, map.grid.width)),
                                 static_cast<int>(std::min<int64_t>(affected.y1 - oy + 1 + stride_cells, map.grid.height)));
-  local.seconds = SecondsSince(start);
+  local.seconds = watch.Seconds();
   if (report) *report = local;
 }
 

@@ -4,10 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
+#include "core/common/stopwatch.h"
 #include "core/eval/trajectory_metrics.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
@@ -18,9 +18,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // The true base pose in the world of a session's vertex.
 Eigen::Isometry3d TruePose(const sim::SessionSimResult& s, int64_t vertex) {
@@ -51,7 +48,7 @@ void PrintEdgeErrors(const MapState& state, const std::vector<std::string>& ids,
 }
 
 TEST(ExoScenarioMergeTest, FiveSessionsMergeIntoOneConnectedMap) {
-  const auto start = std::chrono::steady_clock::now();
+  const core::Stopwatch watch;
   auto spec = sim::LoadScenario(fs::path(EXOMAP_SOURCE_DIR) / "sim/scenarios/exo");
   ASSERT_TRUE(spec.ok()) << spec.status().ToString();
   ASSERT_EQ(spec->sessions.size(), 5u);
@@ -79,7 +76,7 @@ TEST(ExoScenarioMergeTest, FiveSessionsMergeIntoOneConnectedMap) {
     sessions.push_back(std::move(*s));
     ASSERT_TRUE(ComputeKeyframeFeatures(st, ids.back(), nullptr).ok());
   }
-  const double simulation_s = SecondsSince(start);
+  const double simulation_s = watch.Seconds();
   recognition::VocabularyTrainingOptions vo;
   vo.k = 8;
   vo.levels = 3;
@@ -131,7 +128,7 @@ TEST(ExoScenarioMergeTest, FiveSessionsMergeIntoOneConnectedMap) {
   }
   const double ate = std::sqrt(total / estimate.size());
   std::printf("whole map: %zu poses, ATE %.3f m; simulation %.0f s, total %.0f s\n",
-              estimate.size(), ate, simulation_s, SecondsSince(start));
+              estimate.size(), ate, simulation_s, watch.Seconds());
   // 0.131 m when written. While the simulator's textures repeated every tile, look-alike
   // places metres apart registered and the map was 2.98 m off. A few registrations of small,
   // far regions (a wall seen through a door) are still tenths of a metre off.
