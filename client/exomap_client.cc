@@ -179,7 +179,7 @@ core::StatusOr<MergeProgress> ExomapClient::WatchSession(
   v1::MergeProgress message;
   MergeProgress last;
   while (reader->Read(&message)) {
-    last = MergeProgress{message.stage(),          message.fraction(),
+    last = MergeProgress{convert::FromProto(message.merge_stage()),         message.fraction(),
                          convert::FromProto(message.state()), message.reason(),
                          message.keyframes_done(), message.candidates(),
                          message.inter_session_edges(), message.map_version(),

@@ -15,6 +15,7 @@
 
 #include "client/connection.h"
 #include "core/common/status.h"
+#include "core/merge/merge_stage.h"
 #include "core/store/map_store.h"
 #include "core/session/session.h"
 #include "core/store/session_store.h"
@@ -46,7 +47,7 @@ struct SessionDetails {
 
 // Where a session's merge stands (see exomap.v1.MergeProgress).
 struct MergeProgress {
-  std::string stage;
+  core::merge::MergeStage stage = core::merge::MergeStage::kQueued;
   double fraction = 0;
   core::SessionState state = core::SessionState::kReceived;
   std::string reason;

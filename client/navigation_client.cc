@@ -33,7 +33,7 @@ PlanResult FromProto(const v1::PlanPathResponse& r) {
 }
 
 MapEvent FromProto(const v1::MapEvent& e) {
-  MapEvent event{e.sequence(), e.version(), e.kind(), e.session_id(), {}};
+  MapEvent event{e.sequence(), e.version(), convert::FromProto(e.event_kind()), e.session_id(), {}};
   for (const v1::Region& r : e.changed_regions()) {
     event.changed_regions.push_back({{r.min_x(), r.min_y()}, {r.max_x(), r.max_y()}});
   }

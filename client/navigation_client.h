@@ -17,6 +17,7 @@
 
 #include "client/connection.h"
 #include "core/common/status.h"
+#include "core/merge/merge_stage.h"
 #include "core/terrain/elevation_map.h"
 #include "exomap/v1/map_service.grpc.pb.h"
 
@@ -62,7 +63,7 @@ struct Region {
 struct MapEvent {
   int64_t sequence = 0;
   int64_t version = 0;
-  std::string kind;  // "current", "loaded", "merged", "rolled_back"
+  core::merge::MapEventKind kind = core::merge::MapEventKind::kCurrent;
   std::string session_id;
   std::vector<Region> changed_regions;  // empty: unknown, treat as everywhere
 };

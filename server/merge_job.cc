@@ -15,7 +15,9 @@ using core::SessionState;
 namespace merge = core::merge;
 namespace pipeline = core::pipeline;
 
-MergeProgressEvent Event(const std::string& id, const std::string& stage, double fraction) {
+using merge::MergeStage;
+
+MergeProgressEvent Event(const std::string& id, MergeStage stage, double fraction) {
   MergeProgressEvent e;
   e.session_id = id;
   e.stage = stage;
@@ -73,7 +75,7 @@ void MergeJob::Reject(const std::string& session_id, const std::string& reason,
   core::Status stored = store_->RecordRejection(session_id, reason, retry_may_help);
   if (!stored.ok())
     spdlog::error("cannot record rejection of {}: {}", session_id, stored.message());
-  MergeProgressEvent done = Event(session_id, "done", 1);
+  MergeProgressEvent done = Event(session_id, MergeStage::kDone, 1);
   done.state = SessionState::kRejected;
   done.reason = reason;
   done.done = true;
@@ -87,7 +89,7 @@ void MergeJob::LeaveForNextStart(const std::string& session_id) {
   }
 }
 
-void MergeJob::PublishHead(const std::string& kind, const std::string& session_id,
+void MergeJob::PublishHead(core::merge::MapEventKind kind, const std::string& session_id,
                            std::vector<core::planning::Region> changed_regions) {
   if (map_view_ == nullptr) return;
   MapEvent event;
@@ -170,9 +172,9 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
     spdlog::error("merge of {} not started: {}", session_id, s.message());
     return;
   }
-  auto publish = [&](const std::string& stage, double fraction) {
+  auto publish = [&](MergeStage stage, double fraction) {
     MergeProgressEvent e = Event(session_id, stage, fraction);
-    if (stage == "features")
+    if (stage == MergeStage::kFeatures)
       e.keyframes_done = static_cast<int64_t>(fraction * summary->keyframe_count);
     board.Publish(e);
   };
@@ -181,7 +183,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
   if (outcome->rejected)
     return Reject(session_id, *outcome->rejected, board, outcome->retry_may_help);
 
-  publish("commit", 0);
+  publish(MergeStage::kCommit, 0);
   double seconds_commit = 0;
   if (!Commit(session_id, *outcome, board, &seconds_commit)) return;
   const merge::MergeDiagnostics d = outcome->result.diagnostics;
@@ -193,7 +195,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
     spdlog::error("keyframe index not updated for {}: {}", session_id, s.message());
   }
   const int64_t version = pipeline_->head().version;
-  PublishHead("merged", session_id, layer_report.changed_regions);
+  PublishHead(core::merge::MapEventKind::kMerged, session_id, layer_report.changed_regions);
   LogLayerUpdate(version, layer_report, pipeline_->cached_layer_bytes(), seconds_features,
                  seconds_commit);
   spdlog::info(
@@ -205,7 +207,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
       d.registrations_accepted, d.registrations_attempted, FailureCounts(d.registration_failures),
       d.edges_added, d.seconds.registration, d.seconds.loop_registration, d.seconds.pose_graph,
       d.seconds.total, d.anchor_shift_m, d.map_frame_shift_m);
-  MergeProgressEvent done = Event(session_id, "done", 1);
+  MergeProgressEvent done = Event(session_id, MergeStage::kDone, 1);
   done.state = state;
   done.reason = reason;
   done.keyframes_done = d.keyframes;

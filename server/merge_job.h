@@ -56,8 +56,8 @@ class MergeJob {
   void set_map_view(MapView* view) { map_view_ = view; }
 
   // Publishes the head and its layers on the map view (when there is one) with an event of
-  // `kind` ("loaded", "merged", "rolled_back"). Call on the merge worker or before it runs.
-  void PublishHead(const std::string& kind, const std::string& session_id,
+  // `kind` (kLoaded, kMerged, kRolledBack). Call on the merge worker or before it runs.
+  void PublishHead(core::merge::MapEventKind kind, const std::string& session_id,
                    std::vector<core::planning::Region> changed_regions);
 
   // The head state merges build on (the worker's copy).

@@ -164,7 +164,7 @@ void MergeQueue::Run() {
       spdlog::error("merge of session {} failed with an exception: {}", session_id, e.what());
       MergeProgressEvent failed;
       failed.session_id = session_id;
-      failed.stage = "done";
+      failed.stage = core::merge::MergeStage::kDone;
       failed.reason = std::string("internal error during merge: ") + e.what();
       failed.done = true;
       board_.Publish(failed);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "core/common/status.h"
+#include "core/merge/merge_stage.h"
 #include "core/session/session.h"
 
 namespace exomap::server {
@@ -21,7 +22,7 @@ namespace exomap::server {
 // Where one session's merge stands (mirrors exomap.v1.MergeProgress).
 struct MergeProgressEvent {
   std::string session_id;
-  std::string stage = "queued";
+  core::merge::MergeStage stage = core::merge::MergeStage::kQueued;
   double fraction = 0;
   core::SessionState state = core::SessionState::kReceived;
   std::string reason;

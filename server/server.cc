@@ -217,7 +217,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->merge_job_ = std::move(job).value();
   MergeJob* merge_job = server->merge_job_.get();
   merge_job->set_map_view(server->map_view_.get());
-  merge_job->PublishHead("loaded", "", {});  // the head's layers, loaded by Create
+  merge_job->PublishHead(core::merge::MapEventKind::kLoaded, "", {});  // the head's layers, loaded by Create
   server->ctx_.merge_job = merge_job;
   storage::SqliteStore* store_for_idle = server->store_.get();
   server->merge_queue_ = std::make_unique<MergeQueue>(

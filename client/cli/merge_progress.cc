@@ -32,7 +32,7 @@ void MergeProgressDisplay::Finish() {
 
 void MergeProgressDisplay::DrawBar(const MergeProgress& p) {
   const int width = 30, filled = static_cast<int>(p.fraction * width + 0.5);
-  out_ << "\r" << std::left << std::setw(13) << p.stage << " [" << std::string(filled, '#')
+  out_ << "\r" << std::left << std::setw(13) << core::merge::MergeStageName(p.stage) << " [" << std::string(filled, '#')
        << std::string(width - filled, ' ') << "] " << p.keyframes_done << " keyframes, "
        << p.candidates << " candidates, " << p.inter_session_edges << " edges   " << std::flush;
   drawn_ = true;
@@ -50,7 +50,7 @@ void MergeProgressDisplay::PrintLine(const MergeProgress& p) {
 
 std::string PlainProgressLine(const MergeProgress& p) {
   const int percent = static_cast<int>(std::lround(std::clamp(p.fraction, 0.0, 1.0) * 100));
-  return "merge: " + p.stage + " " + std::to_string(percent) + " %";
+  return std::string("merge: ") + core::merge::MergeStageName(p.stage) + " " + std::to_string(percent) + " %";
 }
 
 namespace {

@@ -4,6 +4,7 @@
 // 40 %") when it is a pipe or a file (CI logs, `2>&1 | tee`), so a log is never silent.
 
 #include <chrono>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -33,7 +34,7 @@ class MergeProgressDisplay {
   bool tty_;
   std::chrono::milliseconds interval_;
   bool drawn_ = false;
-  std::string last_stage_;
+  std::optional<core::merge::MergeStage> last_stage_;  // none before the first line
   std::chrono::steady_clock::time_point last_line_;
 };
 

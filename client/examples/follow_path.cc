@@ -47,7 +47,7 @@ std::mutex print_mutex;  // plans print from the re-planning thread, poses from 
 
 void PrintPlan(const exomap::core::StatusOr<PlanResult>& plan, const MapEvent& trigger) {
   std::lock_guard<std::mutex> lock(print_mutex);
-  std::cout << "map version " << trigger.version << " (" << trigger.kind << "): ";
+  std::cout << "map version " << trigger.version << " (" << exomap::core::merge::MapEventKindName(trigger.kind) << "): ";
   if (!plan.ok()) {
     std::cout << "error: " << plan.status().ToString() << "\n" << std::flush;
     return;

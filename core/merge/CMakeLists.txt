@@ -5,4 +5,5 @@ target_sources(exomap_core PRIVATE
   map_merger.cc
   merge_candidates.cc
   merge_graph.cc
+  merge_stage.cc
 )

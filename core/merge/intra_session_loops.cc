@@ -95,7 +95,7 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
       status = edge.status();
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
-    if (progress) progress("loops", static_cast<double>(done++) / pending.size());
+    if (progress) progress(MergeStage::kLoops, static_cast<double>(done++) / pending.size());
     return status;
   }));
   diagnostics->seconds.loop_registration += watch.Seconds();
@@ -113,7 +113,7 @@ StatusOr<std::vector<InterSessionEdge>> FindIntraSessionLoops(
     }
   }
   diagnostics->loop_edges_added = static_cast<int>(loops.size());
-  if (progress) progress("loops", 1.0);
+  if (progress) progress(MergeStage::kLoops, 1.0);
   return loops;
 }
 

@@ -163,7 +163,7 @@ StatusOr<FeatureStats> ComputeKeyframeFeatures(SessionStore& store, const std::s
                                     options, &per_keyframe[i]);
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
-    if (progress) progress("features", static_cast<double>(done) / n);
+    if (progress) progress(MergeStage::kFeatures, static_cast<double>(done) / n);
     return status;
   }));
   FeatureStats stats = Sum(per_keyframe);

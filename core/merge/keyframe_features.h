@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/common/status.h"
+#include "core/merge/merge_stage.h"
 #include "core/recognition/orb_features.h"
 #include "core/recognition/vocabulary.h"
 #include "core/recognition/vocabulary_training.h"
@@ -16,8 +17,8 @@
 
 namespace exomap::core::merge {
 
-// Reports progress of a long stage: its name and the fraction done in [0, 1].
-using ProgressCallback = std::function<void(const std::string& stage, double fraction)>;
+// Reports progress of a long stage: which one and the fraction done in [0, 1].
+using ProgressCallback = std::function<void(MergeStage stage, double fraction)>;
 
 // How keyframe features are extracted.
 struct FeatureOptions {

@@ -127,7 +127,7 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
     auto graph = OptimiseFirstSession(*header, *loops, options);
     if (!graph.ok()) return graph.status();
     d.seconds.pose_graph = watch.Seconds();
-    d.optimised = !graph->result.termination.empty();
+    d.optimised = graph->result.termination != PoseGraphTermination::kNotRun;
     d.pose_graph = graph->result;
     d.seconds.total = since_start.Seconds();
     if (!graph->accepted) {
@@ -141,7 +141,7 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
     result.accepted = true;
     result.state = std::move(next);
     result.session_state = SessionState::kMerged;
-    if (progress) progress("done", 1.0);
+    if (progress) progress(MergeStage::kDone, 1.0);
     return result;
   }
 
@@ -170,14 +170,14 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
   const bool has_inter_session_edges = !edges->empty();
   edges->insert(edges->end(), loops->begin(), loops->end());
 
-  if (progress) progress("optimisation", 0.0);
+  if (progress) progress(MergeStage::kOptimisation, 0.0);
   watch.Restart();
   auto graph = OptimiseMergedGraph(next.sessions, headers, previous, *edges, options);
   if (!graph.ok()) return graph.status();
   d.seconds.pose_graph = watch.Seconds();
-  d.optimised = graph->accepted || !graph->result.termination.empty();
+  d.optimised = graph->accepted || graph->result.termination != PoseGraphTermination::kNotRun;
   d.pose_graph = graph->result;
-  if (progress) progress("optimisation", 1.0);
+  if (progress) progress(MergeStage::kOptimisation, 1.0);
   d.seconds.total = since_start.Seconds();
   if (!graph->accepted) {
     result.reason = graph->reason;
@@ -208,7 +208,7 @@ StatusOr<MergeResult> MapMerger::Merge(SessionStore& store, const MapState& prev
     result.session_state = SessionState::kMerged;
   }
   result.state = std::move(next);
-  if (progress) progress("done", 1.0);
+  if (progress) progress(MergeStage::kDone, 1.0);
   return result;
 }
 

@@ -143,7 +143,7 @@ StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
     Status status = RegisterKeyframe(store, query, pending[i], database, filter, db_sessions,
                                      headers, options, &found[i]);
     std::lock_guard<std::mutex> lock(progress_mutex);
-    if (progress) progress("registration", static_cast<double>(done++) / pending.size());
+    if (progress) progress(MergeStage::kRegistration, static_cast<double>(done++) / pending.size());
     return status;
   }));
   std::vector<InterSessionEdge> edges;
@@ -157,7 +157,7 @@ StatusOr<std::vector<InterSessionEdge>> FindInterSessionEdges(
     }
     if (k.edge) edges.push_back(std::move(*k.edge));
   }
-  if (progress) progress("registration", 1.0);
+  if (progress) progress(MergeStage::kRegistration, 1.0);
   return edges;
 }
 

@@ -58,7 +58,7 @@ StatusOr<std::optional<MergeOutcome>> MergePipeline::RunStages(
     const std::atomic<bool>& cancelled) {
   const std::optional<MergeOutcome> stop;
   MergeOutcome outcome;
-  if (progress) progress("features", 0);
+  if (progress) progress(merge::MergeStage::kFeatures, 0);
   const recognition::Vocabulary* vocabulary = has_vocabulary_ ? &merger_.vocabulary() : nullptr;
   StatusOr<merge::FeatureStats> features =
       merge::ComputeKeyframeFeatures(*store_, session_id, vocabulary, options_.features, progress);
@@ -70,11 +70,11 @@ StatusOr<std::optional<MergeOutcome>> MergePipeline::RunStages(
   }
   if (cancelled) return stop;
 
-  // The merger ends with "done"; here the layers still follow, and the daemon says "done"
+  // The merger ends with kDone; here the layers still follow, and the daemon says kDone
   // once the version is committed, so a watcher never sees done followed by more stages.
-  const merge::ProgressCallback merge_progress = [&progress](const std::string& stage,
+  const merge::ProgressCallback merge_progress = [&progress](merge::MergeStage stage,
                                                              double fraction) {
-    if (progress && stage != "done") progress(stage, fraction);
+    if (progress && stage != merge::MergeStage::kDone) progress(stage, fraction);
   };
   StatusOr<merge::MergeResult> result =
       merger_.Merge(*store_, head_, session_id, options_, merge_progress);
@@ -93,7 +93,7 @@ StatusOr<std::optional<MergeOutcome>> MergePipeline::RunStages(
                   "cannot commit: " + next_version.status().message());
   result->state.version = *next_version;
 
-  if (progress) progress("change", 0);
+  if (progress) progress(merge::MergeStage::kChange, 0);
   StatusOr<MapLayers> layers =
       layers_.Compute(*store_, head_, result->state, session_id, &outcome.layer_report);
   if (!layers.ok()) {

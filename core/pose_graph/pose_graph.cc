@@ -66,20 +66,15 @@ SessionDisplacement DisplacementOf(int session, const std::vector<VertexMove>& m
   return d;
 }
 
-const char* TerminationName(ceres::TerminationType type) {
+PoseGraphTermination FromCeres(ceres::TerminationType type) {
   switch (type) {
-    case ceres::CONVERGENCE:
-      return "convergence";
-    case ceres::NO_CONVERGENCE:
-      return "no_convergence";
-    case ceres::FAILURE:
-      return "failure";
-    case ceres::USER_SUCCESS:
-      return "user_success";
-    case ceres::USER_FAILURE:
-      return "user_failure";
+    case ceres::CONVERGENCE: return PoseGraphTermination::kConvergence;
+    case ceres::NO_CONVERGENCE: return PoseGraphTermination::kNoConvergence;
+    case ceres::FAILURE: return PoseGraphTermination::kFailure;
+    case ceres::USER_SUCCESS: return PoseGraphTermination::kUserSuccess;
+    case ceres::USER_FAILURE: return PoseGraphTermination::kUserFailure;
   }
-  return "unknown";
+  return PoseGraphTermination::kFailure;
 }
 
 bool UsesRobustLoss(const PoseGraphOptions& options, EdgeKind kind) {
@@ -111,6 +106,18 @@ ceres::Solver::Options SolverOptions(const PoseGraphOptions& options) {
 }
 
 }  // namespace
+
+const char* PoseGraphTerminationName(PoseGraphTermination termination) {
+  switch (termination) {
+    case PoseGraphTermination::kNotRun: return "not_run";
+    case PoseGraphTermination::kConvergence: return "convergence";
+    case PoseGraphTermination::kNoConvergence: return "no_convergence";
+    case PoseGraphTermination::kFailure: return "failure";
+    case PoseGraphTermination::kUserSuccess: return "user_success";
+    case PoseGraphTermination::kUserFailure: return "user_failure";
+  }
+  return "unknown";
+}
 
 bool PoseGraphOptions::IsValid(std::string* error) const {
   auto fail = [error](const std::string& why) {
@@ -313,7 +320,7 @@ StatusOr<PoseGraphResult> PoseGraph::Optimize(const PoseGraphOptions& options) {
       }
     }
     if (edges_.empty()) {
-      result.termination = "convergence";
+      result.termination = PoseGraphTermination::kConvergence;
       result.message = "no edges: nothing to optimise";
       result.displacement = Displacements(before);
       return result;
@@ -323,7 +330,7 @@ StatusOr<PoseGraphResult> PoseGraph::Optimize(const PoseGraphOptions& options) {
     result.initial_cost = summary.initial_cost;
     result.final_cost = summary.final_cost;
     result.iterations = std::max(0, static_cast<int>(summary.iterations.size()) - 1);
-    result.termination = TerminationName(summary.termination_type);
+    result.termination = FromCeres(summary.termination_type);
     result.message = summary.message;
     result.time_seconds = summary.total_time_in_seconds;
     bool finite = std::isfinite(summary.final_cost);
@@ -333,7 +340,8 @@ StatusOr<PoseGraphResult> PoseGraph::Optimize(const PoseGraphOptions& options) {
     }
     if (!summary.IsSolutionUsable() || !finite) {
       nodes_ = before;
-      return FailedPrecondition("pose-graph optimisation failed (" + result.termination +
+      return FailedPrecondition("pose-graph optimisation failed (" +
+                                std::string(PoseGraphTerminationName(result.termination)) +
                                 "): " + summary.message + "; poses left unchanged");
     }
   } catch (const std::exception& e) {

@@ -54,12 +54,27 @@ struct SessionDisplacement {
   int64_t worst_deformed_vertex = 0;
 };
 
+// How an Optimize call ended: Ceres' ceres::TerminationType, plus kNotRun before any call.
+// The graph installs no iteration callbacks, so the two kUser* values do not occur today;
+// they are listed so every Ceres outcome has a name.
+enum class PoseGraphTermination {
+  kNotRun,         // no Optimize call produced this result
+  kConvergence,    // a tolerance was met (also: no edges, nothing to optimise)
+  kNoConvergence,  // max_iterations or the time limit ran out; the poses are usable
+  kFailure,        // the solver failed; the poses are left unchanged
+  kUserSuccess,    // an iteration callback ended the solve, successfully
+  kUserFailure,    // an iteration callback ended the solve, unsuccessfully
+};
+
+// "not_run", "convergence", "no_convergence", "failure", "user_success", "user_failure".
+const char* PoseGraphTerminationName(PoseGraphTermination termination);
+
 // What one Optimize call did.
 struct PoseGraphResult {
   double initial_cost = 0;  // Ceres cost ½Σρ(‖r‖²) before and after
   double final_cost = 0;
   int iterations = 0;
-  std::string termination;  // "convergence", "no_convergence" (iteration/time limit)
+  PoseGraphTermination termination = PoseGraphTermination::kNotRun;
   std::string message;      // Ceres' own explanation
   double time_seconds = 0;
   int num_vertices = 0;

@@ -74,4 +74,25 @@ v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max)
   return r;
 }
 
+v1::MapEventKind ToProto(core::merge::MapEventKind kind) {
+  using core::merge::MapEventKind;
+  switch (kind) {
+    case MapEventKind::kCurrent: return v1::MAP_EVENT_KIND_CURRENT;
+    case MapEventKind::kLoaded: return v1::MAP_EVENT_KIND_LOADED;
+    case MapEventKind::kMerged: return v1::MAP_EVENT_KIND_MERGED;
+    case MapEventKind::kRolledBack: return v1::MAP_EVENT_KIND_ROLLED_BACK;
+  }
+  return v1::MAP_EVENT_KIND_UNSPECIFIED;
+}
+
+core::merge::MapEventKind FromProto(v1::MapEventKind kind) {
+  using core::merge::MapEventKind;
+  switch (kind) {
+    case v1::MAP_EVENT_KIND_LOADED: return MapEventKind::kLoaded;
+    case v1::MAP_EVENT_KIND_MERGED: return MapEventKind::kMerged;
+    case v1::MAP_EVENT_KIND_ROLLED_BACK: return MapEventKind::kRolledBack;
+    default: return MapEventKind::kCurrent;
+  }
+}
+
 }  // namespace exomap::convert

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "core/common/status.h"
+#include "core/merge/merge_stage.h"
 #include "core/terrain/elevation_map.h"
 #include "exomap/v1/navigation.pb.h"
 
@@ -31,5 +32,10 @@ core::Status FromProto(const v1::Region& in, Eigen::Vector2d* min, Eigen::Vector
 
 // A region message of the box [min, max].
 v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max);
+
+// Map event kinds across the boundary; an unset or unknown value reads as kCurrent (a new
+// head: treat the whole map as changed).
+v1::MapEventKind ToProto(core::merge::MapEventKind kind);
+core::merge::MapEventKind FromProto(v1::MapEventKind kind);
 
 }  // namespace exomap::convert

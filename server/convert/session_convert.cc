@@ -109,6 +109,35 @@ core::SessionState FromProto(v1::SessionState state) {
   }
 }
 
+v1::MergeStage ToProto(core::merge::MergeStage stage) {
+  using core::merge::MergeStage;
+  switch (stage) {
+    case MergeStage::kQueued: return v1::MERGE_STAGE_QUEUED;
+    case MergeStage::kFeatures: return v1::MERGE_STAGE_FEATURES;
+    case MergeStage::kLoops: return v1::MERGE_STAGE_LOOPS;
+    case MergeStage::kRegistration: return v1::MERGE_STAGE_REGISTRATION;
+    case MergeStage::kOptimisation: return v1::MERGE_STAGE_OPTIMISATION;
+    case MergeStage::kChange: return v1::MERGE_STAGE_CHANGE;
+    case MergeStage::kCommit: return v1::MERGE_STAGE_COMMIT;
+    case MergeStage::kDone: return v1::MERGE_STAGE_DONE;
+  }
+  return v1::MERGE_STAGE_UNSPECIFIED;
+}
+
+core::merge::MergeStage FromProto(v1::MergeStage stage) {
+  using core::merge::MergeStage;
+  switch (stage) {
+    case v1::MERGE_STAGE_FEATURES: return MergeStage::kFeatures;
+    case v1::MERGE_STAGE_LOOPS: return MergeStage::kLoops;
+    case v1::MERGE_STAGE_REGISTRATION: return MergeStage::kRegistration;
+    case v1::MERGE_STAGE_OPTIMISATION: return MergeStage::kOptimisation;
+    case v1::MERGE_STAGE_CHANGE: return MergeStage::kChange;
+    case v1::MERGE_STAGE_COMMIT: return MergeStage::kCommit;
+    case v1::MERGE_STAGE_DONE: return MergeStage::kDone;
+    default: return MergeStage::kQueued;
+  }
+}
+
 void ToProto(const core::SessionSummary& in, v1::SessionSummary* out) {
   out->set_id(in.id);
   out->set_name(in.name);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/common/status.h"
+#include "core/merge/merge_stage.h"
 #include "core/session/session.h"
 #include "core/store/session_store.h"
 #include "exomap/v1/session.pb.h"
@@ -35,5 +36,9 @@ core::StatusOr<core::SessionSummary> FromProto(const v1::SessionSummary& in);
 v1::EdgeKind ToProto(core::EdgeKind kind);
 v1::SessionState ToProto(core::SessionState state);
 core::SessionState FromProto(v1::SessionState state);
+
+// Merge stages across the boundary; an unset or unknown value reads as kQueued.
+v1::MergeStage ToProto(core::merge::MergeStage stage);
+core::merge::MergeStage FromProto(v1::MergeStage stage);
 
 }  // namespace exomap::convert

@@ -15,7 +15,7 @@ bool IsTerminal(core::SessionState state) {
 
 void ToProto(const MergeProgressEvent& e, v1::MergeProgress* out) {
   out->set_session_id(e.session_id);
-  out->set_stage(e.stage);
+  out->set_merge_stage(convert::ToProto(e.stage));
   out->set_fraction(e.fraction);
   out->set_state(convert::ToProto(e.state));
   out->set_reason(e.reason);
@@ -30,7 +30,7 @@ void ToProto(const MergeProgressEvent& e, v1::MergeProgress* out) {
 MergeProgressEvent FinalEventFromStore(const core::SessionSummary& s) {
   MergeProgressEvent e;
   e.session_id = s.id;
-  e.stage = "done";
+  e.stage = core::merge::MergeStage::kDone;
   e.fraction = 1;
   e.state = s.state;
   e.reason = s.reason;

@@ -33,7 +33,7 @@ void PublishRolledBack(ServiceContext& ctx, const core::RollbackResult& result) 
   for (const std::string& id : result.rolled_back_sessions) {
     MergeProgressEvent e;
     e.session_id = id;
-    e.stage = "done";
+    e.stage = core::merge::MergeStage::kDone;
     e.fraction = 1;
     e.state = core::SessionState::kRolledBack;
     e.reason = "rolled back to version " + std::to_string(result.head);
@@ -78,7 +78,7 @@ grpc::Status HandleRollback(ServiceContext& ctx, const v1::RollbackRequest& requ
                             ", but the merge index could not be rebuilt (restart exomapd): " +
                             reloaded.message());
     }
-    ctx.merge_job->PublishHead("rolled_back", "", {});
+    ctx.merge_job->PublishHead(core::merge::MapEventKind::kRolledBack, "", {});
     return core::Status::Ok();
   });
   if (!status.ok()) return ToGrpcStatus(status);

@@ -13,7 +13,7 @@ constexpr std::chrono::milliseconds kPollInterval(200);
 void ToProto(const MapEvent& e, v1::MapEvent* out) {
   out->set_sequence(e.sequence);
   out->set_version(e.version);
-  out->set_kind(e.kind);
+  out->set_event_kind(convert::ToProto(e.kind));
   out->set_session_id(e.session_id);
   for (const auto& [min, max] : e.changed_regions) {
     *out->add_changed_regions() = convert::ToRegionProto(min, max);
@@ -25,7 +25,7 @@ MapEvent CurrentEvent(const MapView& view) {
   MapEvent e;
   e.sequence = view.LastSequence();
   e.version = view.Current()->version;
-  e.kind = "current";
+  e.kind = core::merge::MapEventKind::kCurrent;
   return e;
 }
 

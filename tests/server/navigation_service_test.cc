@@ -72,7 +72,7 @@ class NavigationServiceTest : public ::testing::Test {
     snapshot->version = version;
     MapEvent event;
     event.version = version;
-    event.kind = "merged";
+    event.kind = core::merge::MapEventKind::kMerged;
     event.session_id = "session-" + std::to_string(version);
     event.changed_regions = std::move(regions);
     view_.Publish(snapshot, event);
@@ -207,7 +207,7 @@ TEST_F(NavigationServiceTest, EmptyMapIsAFailedPrecondition) {
 TEST_F(NavigationServiceTest, VersionWithoutRoadmapAnswersNoMap) {
   auto snapshot = std::make_shared<MapSnapshot>();
   snapshot->version = 2;
-  view_.Publish(snapshot, MapEvent{0, 2, "merged", "s", {}});
+  view_.Publish(snapshot, MapEvent{0, 2, core::merge::MapEventKind::kMerged, "s", {}});
   auto plan = client_->Plan({1.0, 1.0}, {7.0, 4.0});
   ASSERT_TRUE(plan.ok()) << plan.status().ToString();
   EXPECT_EQ(plan->status, PlanStatus::kNoMap);
@@ -253,9 +253,9 @@ TEST_F(NavigationServiceTest, WatchStartsWithTheCurrentVersionThenStreamsEvents)
   watcher.Join();
   const auto events = future.get();
   ASSERT_EQ(events.size(), 2u);
-  EXPECT_EQ(events[0].kind, "current");
+  EXPECT_EQ(events[0].kind, core::merge::MapEventKind::kCurrent);
   EXPECT_EQ(events[0].version, 3);
-  EXPECT_EQ(events[1].kind, "merged");
+  EXPECT_EQ(events[1].kind, core::merge::MapEventKind::kMerged);
   EXPECT_EQ(events[1].version, 4);
   EXPECT_EQ(events[1].sequence, events[0].sequence + 1);
   EXPECT_EQ(events[1].session_id, "session-4");

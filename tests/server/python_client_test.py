@@ -121,6 +121,10 @@ class PythonClientTest(unittest.TestCase):
         updates = list(self.client.watch_session(s1["id"]))
         self.assertTrue(updates, "WatchSession sent nothing")
         self.assertEqual([u.done for u in updates], [False] * (len(updates) - 1) + [True])
+        self.assertEqual(updates[-1].stage, "done")
+        known = {"queued", "features", "loops", "registration", "optimisation", "change",
+                 "commit", "done"}
+        self.assertTrue({u.stage for u in updates} <= known, [u.stage for u in updates])
         self.assertEqual(updates[-1].state, "merged", updates[-1].reason)
         self.assertEqual(updates[-1].map_version, 1)
 

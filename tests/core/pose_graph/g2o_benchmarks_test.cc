@@ -46,7 +46,7 @@ TEST_P(G2oBenchmarkTest, ReachesKnownCost) {
   ASSERT_TRUE(graph.InitializeChordal().ok());
   StatusOr<PoseGraphResult> result = graph.Optimize(PlainOptions());
   ASSERT_TRUE(result.ok()) << result.status().ToString();
-  EXPECT_EQ(result->termination, "convergence") << result->message;
+  EXPECT_EQ(result->termination, PoseGraphTermination::kConvergence) << result->message;
   EXPECT_GE(result->final_cost, b.min_cost);
   EXPECT_LE(result->final_cost, b.max_cost) << "initial " << result->initial_cost;
 }

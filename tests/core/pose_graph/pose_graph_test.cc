@@ -40,7 +40,7 @@ TEST(PoseGraphTest, LoopsMakeRevisitsAgree) {
   PoseGraphResult result;
   const std::vector<Vertex> solved = SolveSingle(graph, graph.edges, false, &result);
   const double after = LoopError(solved, graph.edges, graph.truth);
-  EXPECT_EQ(result.termination, "convergence") << result.message;
+  EXPECT_EQ(result.termination, PoseGraphTermination::kConvergence) << result.message;
   EXPECT_LT(result.final_cost, 0.1 * result.initial_cost);
   EXPECT_GT(before, 0.3) << "the synthetic odometry should drift";
   EXPECT_LT(after, 0.05) << "before: " << before;

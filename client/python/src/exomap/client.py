@@ -109,7 +109,8 @@ class UploadResult:
 class MergeProgress:
     """Where a session's merge stands; `done` on the last one."""
     session_id: str
-    stage: str  # "queued", "features", ..., "commit", "done"
+    stage: str  # "queued", "features", "loops", "registration", "optimisation", "change",
+    #             "commit" or "done" (MergeStage without its prefix, lower case)
     fraction: float
     state: str  # as Session.state
     reason: str
@@ -122,7 +123,9 @@ class MergeProgress:
     @staticmethod
     def from_proto(m: session_service_pb2.MergeProgress) -> "MergeProgress":
         return MergeProgress(
-            m.session_id, m.stage, m.fraction,
+            m.session_id,
+            _enum_name(session_service_pb2.MergeStage, m.merge_stage, "MERGE_STAGE_").lower(),
+            m.fraction,
             _enum_name(session_pb2.SessionState, m.state, "SESSION_STATE_").lower(), m.reason,
             m.keyframes_done, m.candidates, m.inter_session_edges, m.map_version, m.done)
 
