@@ -12,6 +12,8 @@ PACKAGES=(
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   # algorithms
   libeigen3-dev libopencv-dev liboctomap-dev libceres-dev libompl-dev libembree-dev
+  # the simulator's SDF world importer (sim/import/sdf_import.cc)
+  libtinyxml2-dev
   # OMPL needs these when installed with --no-install-recommends
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   # storage, logging, config, CLI, JSON, digests

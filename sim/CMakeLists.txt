@@ -1,6 +1,8 @@
 # The session simulator (docs/simulator.md): the exomap_sim library (worlds, renderer, walks,
 # sessions, scenarios, importers) and the tools exomap-sim and exomap-sim-import.
 find_package(embree 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYXML2 REQUIRED IMPORTED_TARGET tinyxml2)  # SDF worlds (libtinyxml2-dev)
 add_library(exomap_sim STATIC
   world.cc
   texture.cc
@@ -12,17 +14,17 @@ add_library(exomap_sim STATIC
   ground_truth.cc
   scenario.cc
   scenario_catalog.cc
-  tum_io.cc
+  trajectory.cc
   textures_photo.cc
   import/place_labels.cc
   import/occupancy_import.cc
   import/top_view.cc
-  import/mini_xml.cc
   import/sdf_import.cc
   euroc_scenario.cc
 )
 target_link_libraries(exomap_sim PUBLIC
-  exomap_client exomap_core embree yaml-cpp nlohmann_json::nlohmann_json)
+  exomap_client exomap_core embree yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE PkgConfig::TINYXML2)
 
 # The tool: build/bin/exomap-sim, with the scenarios copied next to it (build/bin/scenarios).
 add_executable(exomap-sim exomap_sim_main.cc sim_usage.cc)

@@ -40,9 +40,9 @@ core::StatusOr<SessionSimResult> RunOne(const EurocSpec& spec, const EurocRunOpt
                                         const EurocSession& s, size_t index, const World& before,
                                         const World& during, const Renderer& renderer,
                                         const fs::path& dir) {
-  auto gt = ReadTum(o.data_dir / s.groundtruth);
+  auto gt = core::ReadTum(o.data_dir / s.groundtruth);
   if (!gt.ok()) return gt.status();
-  auto est = ReadTum(o.data_dir / s.estimate);
+  auto est = core::ReadTum(o.data_dir / s.estimate);
   if (!est.ok()) return est.status();
   auto base = CropToEstimate(*gt, *est);
   if (!base.ok()) return core::InvalidArgument(s.name + ": " + base.status().message());

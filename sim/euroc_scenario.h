@@ -11,7 +11,7 @@
 #include "core/common/status.h"
 #include "core/session/session.h"
 #include "sim/scenario.h"
-#include "sim/tum_io.h"
+#include "sim/trajectory.h"
 
 namespace exomap::sim {
 

@@ -35,7 +35,7 @@ core::Status WriteGroundTruth(const std::filesystem::path& dir, const SessionSim
   std::error_code ec;
   std::filesystem::create_directories(gt, ec);
   if (ec) return core::NotFound("cannot create " + gt.string() + ": " + ec.message());
-  EXOMAP_RETURN_IF_ERROR(WriteTumFile(gt / "poses.txt", result.ground_truth));
+  EXOMAP_RETURN_IF_ERROR(core::WriteTumFile(gt / "poses.txt", result.ground_truth));
   const auto bounds = GroundTruthBounds(during, result.ground_truth, options.margin);
   const auto points = SampleSurfaces(BuildMesh(during), options.spacing, bounds);
   EXOMAP_RETURN_IF_ERROR(core::WritePly(gt / "world.ply", points));

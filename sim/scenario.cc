@@ -80,8 +80,9 @@ core::StatusOr<SessionSimResult> RunWalk(const World& before, const World& durin
   if (walk.keyframe_angle_deg) so.keyframe_angle_deg = *walk.keyframe_angle_deg;
   if (!walk.trajectory.empty()) so.angle_from_heading = false;
   if (!walk.estimate.empty()) {
-    auto est = ReadTum(walk.estimate);
+    auto est = core::ReadTum(walk.estimate);
     if (!est.ok()) return est.status();
+    if (est->empty()) return core::InvalidArgument(walk.estimate.string() + ": no poses");
     so.odometry_source = std::move(*est);
   }
   auto result = SimulateSession(**renderer, during, *base, so);

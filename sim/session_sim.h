@@ -22,7 +22,7 @@
 #include "core/common/status.h"
 #include "core/session/session.h"
 #include "sim/renderer.h"
-#include "sim/tum_io.h"
+#include "sim/trajectory.h"
 #include "sim/walk.h"
 #include "sim/world.h"
 

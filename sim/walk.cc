@@ -328,8 +328,9 @@ core::StatusOr<Trajectory> MakeBaseTrajectory(const World& world, const WalkSpec
                                               const PlanOptions& plan, const GaitOptions& gait) {
   Trajectory traj;
   if (!walk.trajectory.empty()) {
-    auto given = ReadTum(walk.trajectory);
+    auto given = core::ReadTum(walk.trajectory);
     if (!given.ok()) return given.status();
+    if (given->empty()) return core::InvalidArgument(walk.trajectory.string() + ": no poses");
     for (auto sp : *given) {
       sp.pose = core::Pose::FromIsometry(walk.world_T_trajectory * sp.pose.ToIsometry());
       traj.push_back(sp);

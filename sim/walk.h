@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "core/common/status.h"
-#include "sim/tum_io.h"
+#include "sim/trajectory.h"
 #include "sim/world.h"
 
 namespace exomap::sim {

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   sim::SdfImportOptions sdf;
 
   auto* oc = app.add_subcommand("occupancy", "PGM occupancy map -> world");
-  oc->add_option("--pgm", input, "P5/P2 PGM file")->required();
+  oc->add_option("--pgm", input, "grey occupancy image: a PGM (P5/P2) or PNG")->required();
   oc->add_option("--resolution", occ.resolution, "metres per cell");
   oc->add_option("--origin", origin, "world x y of the lower-left corner")->expected(2);
   oc->add_option("--ceiling", occ.ceiling_z, "wall and ceiling height, metres");

@@ -1,10 +1,10 @@
 #include "sim/import/occupancy_import.h"
 
 #include <algorithm>
-#include <cctype>
-#include <fstream>
 #include <map>
-#include <sstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <utility>
 
 #include "sim/import/place_labels.h"
@@ -16,28 +16,6 @@ using core::InvalidArgument;
 using core::StatusOr;
 
 constexpr double kMinWallLength = 1e-3;  // metres; ValidateWorld rejects zero-length walls
-
-// Reads the next header integer after skipping whitespace and '#' comments.
-bool NextHeaderInt(const std::string& b, size_t* pos, long* value) {
-  while (*pos < b.size()) {
-    if (b[*pos] == '#') {
-      while (*pos < b.size() && b[*pos] != '\n') ++*pos;
-    } else if (std::isspace(static_cast<unsigned char>(b[*pos]))) {
-      ++*pos;
-    } else {
-      break;
-    }
-  }
-  if (*pos >= b.size() || !std::isdigit(static_cast<unsigned char>(b[*pos]))) return false;
-  long v = 0;
-  while (*pos < b.size() && std::isdigit(static_cast<unsigned char>(b[*pos]))) {
-    v = v * 10 + (b[*pos] - '0');
-    if (v > 100000000) return false;
-    ++*pos;
-  }
-  *value = v;
-  return true;
-}
 
 // A rectangle of cells: columns [c0, c1), rows [r0, r1).
 struct CellRect {
@@ -83,37 +61,19 @@ std::vector<CellRect> FewestRectangles(const std::vector<uint8_t>& occ, int w, i
   return cols;
 }
 
-// Clears 8-connected components smaller than `min_cells`; returns the cells cleared.
+// Clears 8-connected components smaller than `min_cells` (OpenCV's connected components);
+// returns the cells cleared.
 int64_t DropSpecks(std::vector<uint8_t>* occ, int w, int h, int min_cells) {
   if (min_cells <= 1) return 0;
-  std::vector<uint8_t> seen(occ->size(), 0);
-  std::vector<int> stack, comp;
+  const cv::Mat mask(h, w, CV_8UC1, occ->data());
+  cv::Mat labels, stats, centroids;
+  cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
   int64_t dropped = 0;
-  for (int start = 0; start < w * h; ++start) {
-    if (!(*occ)[start] || seen[start]) continue;
-    comp.clear();
-    stack.assign(1, start);
-    seen[start] = 1;
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      comp.push_back(i);
-      const int r = i / w, c = i % w;
-      for (int dr = -1; dr <= 1; ++dr) {
-        for (int dc = -1; dc <= 1; ++dc) {
-          const int rr = r + dr, cc = c + dc;
-          if (rr < 0 || rr >= h || cc < 0 || cc >= w) continue;
-          const int j = rr * w + cc;
-          if ((*occ)[j] && !seen[j]) {
-            seen[j] = 1;
-            stack.push_back(j);
-          }
-        }
-      }
-    }
-    if (static_cast<int>(comp.size()) < min_cells) {
-      for (int i : comp) (*occ)[i] = 0;
-      dropped += static_cast<int64_t>(comp.size());
+  for (int i = 0; i < w * h; ++i) {
+    const int label = labels.at<int32_t>(i / w, i % w);
+    if ((*occ)[i] && stats.at<int32_t>(label, cv::CC_STAT_AREA) < min_cells) {
+      (*occ)[i] = 0;
+      ++dropped;
     }
   }
   return dropped;
@@ -152,6 +112,31 @@ void AddDefaultTextures(World* world) {
   world->default_texture = "imported_wall";
 }
 
+// The grey levels of a decoded image; an empty (unreadable) or colour image is an error
+// naming `source_name`.
+StatusOr<OccupancyImage> FromMat(const cv::Mat& image, const std::string& source_name) {
+  if (image.empty()) {
+    return InvalidArgument(source_name +
+                           ": not a readable grey image (a PGM, P5 or P2, or a PNG), or truncated");
+  }
+  if (image.channels() != 1) {
+    return InvalidArgument(source_name + ": has " + std::to_string(image.channels()) +
+                           " channels; an occupancy map is a grey image");
+  }
+  if (image.depth() != CV_8U && image.depth() != CV_16U) {
+    return InvalidArgument(source_name + ": grey levels must be 8 or 16 bit");
+  }
+  OccupancyImage out{image.cols, image.rows, image.depth() == CV_8U ? 255 : 65535, {}};
+  cv::Mat wide;
+  image.convertTo(wide, CV_16U);
+  out.pixels.reserve(static_cast<size_t>(image.cols) * image.rows);
+  for (int r = 0; r < wide.rows; ++r) {
+    const uint16_t* row = wide.ptr<uint16_t>(r);
+    out.pixels.insert(out.pixels.end(), row, row + wide.cols);
+  }
+  return out;
+}
+
 }  // namespace
 
 bool OccupancyImportOptions::IsValid(std::string* why) const {
@@ -163,55 +148,33 @@ bool OccupancyImportOptions::IsValid(std::string* why) const {
   return true;
 }
 
-StatusOr<PgmImage> ParsePgm(const std::string& b, const std::string& source_name) {
-  if (b.size() < 2 || b[0] != 'P' || (b[1] != '5' && b[1] != '2')) {
-    return InvalidArgument(source_name + ": not a PGM image (expected magic 'P5' or 'P2')");
+StatusOr<OccupancyImage> DecodeOccupancyImage(const std::string& bytes,
+                                              const std::string& source_name) {
+  const std::vector<uchar> buffer(bytes.begin(), bytes.end());
+  cv::Mat image;
+  try {
+    if (!buffer.empty()) image = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    image.release();
   }
-  const bool binary = b[1] == '5';
-  size_t pos = 2;
-  long w = 0, h = 0, maxv = 0;
-  if (!NextHeaderInt(b, &pos, &w) || !NextHeaderInt(b, &pos, &h) ||
-      !NextHeaderInt(b, &pos, &maxv) || w <= 0 || h <= 0 || maxv <= 0 || maxv > 65535 ||
-      w * h > 200000000) {
-    return InvalidArgument(source_name + ": bad PGM header (width, height, maxval)");
-  }
-  PgmImage img{static_cast<int>(w), static_cast<int>(h), static_cast<int>(maxv), {}};
-  const size_t n = static_cast<size_t>(w) * h;
-  img.pixels.resize(n);
-  if (binary) {
-    ++pos;  // the single whitespace after maxval
-    const size_t bpp = maxv > 255 ? 2 : 1;
-    if (b.size() < pos + n * bpp) {
-      return InvalidArgument(source_name + ": truncated PGM data (" +
-                             std::to_string(b.size() - std::min(pos, b.size())) + " bytes, need " +
-                             std::to_string(n * bpp) + ")");
-    }
-    for (size_t i = 0; i < n; ++i) {
-      const auto* p = reinterpret_cast<const unsigned char*>(b.data() + pos + i * bpp);
-      img.pixels[i] = bpp == 2 ? static_cast<uint16_t>(p[0] << 8 | p[1]) : p[0];
-    }
-  } else {
-    for (size_t i = 0; i < n; ++i) {
-      long v = 0;
-      if (!NextHeaderInt(b, &pos, &v) || v > maxv) {
-        return InvalidArgument(source_name + ": bad or missing P2 pixel value at index " +
-                               std::to_string(i));
-      }
-      img.pixels[i] = static_cast<uint16_t>(v);
-    }
-  }
-  return img;
+  return FromMat(image, source_name);
 }
 
-StatusOr<PgmImage> ReadPgm(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return core::NotFound("cannot open occupancy map " + path.string());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParsePgm(ss.str(), path.string());
+StatusOr<OccupancyImage> ReadOccupancyImage(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return core::NotFound("cannot open occupancy map " + path.string());
+  }
+  cv::Mat image;
+  try {
+    image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception&) {
+    image.release();
+  }
+  return FromMat(image, path.string());
 }
 
-StatusOr<OccupancyImportResult> ImportOccupancyImage(const PgmImage& image,
+StatusOr<OccupancyImportResult> ImportOccupancyImage(const OccupancyImage& image,
                                                      const OccupancyImportOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) return InvalidArgument("occupancy import options: " + why);
@@ -255,9 +218,9 @@ StatusOr<OccupancyImportResult> ImportOccupancyImage(const PgmImage& image,
   return res;
 }
 
-StatusOr<OccupancyImportResult> ImportOccupancyMap(const std::filesystem::path& pgm_path,
+StatusOr<OccupancyImportResult> ImportOccupancyMap(const std::filesystem::path& image_path,
                                                    const OccupancyImportOptions& options) {
-  StatusOr<PgmImage> img = ReadPgm(pgm_path);
+  StatusOr<OccupancyImage> img = ReadOccupancyImage(image_path);
   if (!img.ok()) return img.status();
   return ImportOccupancyImage(*img, options);
 }

@@ -1,6 +1,6 @@
 #pragma once
-// Occupancy-map importer: a PGM image (P5 binary or P2 ascii) with a resolution and an
-// origin becomes a World. Occupied cells are extruded to walls from floor to ceiling
+// Occupancy-map importer: a grey image (a ROS map's PGM, P5 binary or P2 ascii, or a PNG;
+// read with OpenCV) with a resolution and an origin becomes a World. Occupied cells are extruded to walls from floor to ceiling
 // (runs of cells are merged into rectangles to keep the wall count small), one floor and
 // ceiling cover the map, and place labels come from a side file (place_labels.h).
 
@@ -15,19 +15,22 @@
 
 namespace exomap::sim {
 
-// An 8- or 16-bit grey image, row 0 at the top as stored in the file.
-struct PgmImage {
+// An 8- or 16-bit grey image, row 0 at the top as stored in the file. A PGM whose maxval is
+// not 255 or 65535 is scaled to the full range when read.
+struct OccupancyImage {
   int width = 0;
   int height = 0;
-  int max_value = 255;
+  int max_value = 255;           // 255 (8 bit) or 65535 (16 bit)
   std::vector<uint16_t> pixels;  // row-major, width * height
 };
 
-// Parses P5 or P2 PGM bytes (comments allowed); errors name `source_name`.
-core::StatusOr<PgmImage> ParsePgm(const std::string& bytes, const std::string& source_name);
+// Decodes the bytes of a grey image file (PGM P5 or P2, PNG, ...); an unreadable, truncated
+// or colour image is kInvalidArgument naming `source_name`.
+core::StatusOr<OccupancyImage> DecodeOccupancyImage(const std::string& bytes,
+                                                    const std::string& source_name);
 
-// Reads a PGM file; errors name the file.
-core::StatusOr<PgmImage> ReadPgm(const std::filesystem::path& path);
+// Reads a grey image file; a missing file is kNotFound, others as DecodeOccupancyImage.
+core::StatusOr<OccupancyImage> ReadOccupancyImage(const std::filesystem::path& path);
 
 // How to interpret the map, as ROS map_server does (occupancy p = (max - v) / max).
 struct OccupancyImportOptions {
@@ -55,11 +58,11 @@ struct OccupancyImportResult {
 };
 
 // Converts an already-read image (useful for tests and for maps from other sources).
-core::StatusOr<OccupancyImportResult> ImportOccupancyImage(const PgmImage& image,
+core::StatusOr<OccupancyImportResult> ImportOccupancyImage(const OccupancyImage& image,
                                                            const OccupancyImportOptions& options);
 
-// Reads `pgm_path` (and options.labels when set) and imports it.
-core::StatusOr<OccupancyImportResult> ImportOccupancyMap(const std::filesystem::path& pgm_path,
+// Reads `image_path` (and options.labels when set) and imports it.
+core::StatusOr<OccupancyImportResult> ImportOccupancyMap(const std::filesystem::path& image_path,
                                                          const OccupancyImportOptions& options);
 
 }  // namespace exomap::sim

@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
 
-#include "sim/import/mini_xml.h"
+#include <tinyxml2.h>
+
 #include "sim/import/place_labels.h"
 
 namespace exomap::sim {
@@ -18,6 +18,7 @@ namespace {
 using core::InvalidArgument;
 using core::Status;
 using core::StatusOr;
+using tinyxml2::XMLElement;
 namespace fs = std::filesystem;
 
 std::string Lower(std::string s) {
@@ -41,6 +42,27 @@ bool Numbers(const std::string& text, int n, double* out) {
   return !(ss >> rest);
 }
 
+// The element's attribute `key`, or `fallback` when absent.
+std::string Attribute(const XMLElement& el, const char* key, const std::string& fallback = "") {
+  const char* value = el.Attribute(key);
+  return value ? value : fallback;
+}
+
+// The text directly inside `el` (up to its first child element), or "" when none.
+std::string Text(const XMLElement& el) {
+  const char* text = el.GetText();
+  return text ? text : "";
+}
+
+// The child elements of `el` named `name`, in document order.
+std::vector<const XMLElement*> Children(const XMLElement& el, const char* name) {
+  std::vector<const XMLElement*> out;
+  for (const XMLElement* c = el.FirstChildElement(name); c; c = c->NextSiblingElement(name)) {
+    out.push_back(c);
+  }
+  return out;
+}
+
 // Walks the SDF element tree, composing poses and collecting boxes.
 class SdfReader {
  public:
@@ -48,24 +70,27 @@ class SdfReader {
       : o_(o), skipped_(skipped) {}
 
   Status File(const fs::path& path, const Eigen::Isometry3d& parent, const std::string& prefix,
-              const XmlElement* include) {
+              const XMLElement* include) {
     if (++depth_ > 16) return InvalidArgument(path.string() + ": includes nested too deeply");
-    std::ifstream in(path);
-    if (!in) return core::NotFound("cannot open SDF file " + path.string());
-    std::stringstream ss;
-    ss << in.rdbuf();
-    auto root = ParseXml(ss.str(), path.string());
-    if (!root.ok()) return root.status();
-    const XmlElement& sdf = **root;
-    if (sdf.name != "sdf") {
-      return InvalidArgument(path.string() + ": root element is <" + sdf.name + ">, not <sdf>");
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return core::NotFound("cannot open SDF file " + path.string());
+    tinyxml2::XMLDocument doc;
+    if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) {
+      return InvalidArgument(path.string() + ":" + std::to_string(doc.ErrorLineNum()) +
+                             ": not well-formed XML: " + doc.ErrorStr());
+    }
+    const XMLElement* root = doc.RootElement();
+    if (!root) return InvalidArgument(path.string() + ": no XML element");
+    const XMLElement& sdf = *root;
+    if (std::string(sdf.Name()) != "sdf") {
+      return InvalidArgument(path.string() + ": root element is <" + sdf.Name() + ">, not <sdf>");
     }
     const std::string src = path.string();
-    for (const XmlElement* w : sdf.Children("world")) {
-      if (name_.empty()) name_ = w->Attribute("name");
+    for (const XMLElement* w : Children(sdf, "world")) {
+      if (name_.empty()) name_ = Attribute(*w, "name");
       EXOMAP_RETURN_IF_ERROR(Container(*w, parent, prefix, false, src, fs::path(path).parent_path()));
     }
-    for (const XmlElement* m : sdf.Children("model")) {
+    for (const XMLElement* m : Children(sdf, "model")) {
       EXOMAP_RETURN_IF_ERROR(Model(*m, parent, prefix, src, path.parent_path(), include));
     }
     --depth_;
@@ -76,20 +101,20 @@ class SdfReader {
   std::string name_;
 
  private:
-  StatusOr<Eigen::Isometry3d> PoseOf(const XmlElement& el, const std::string& src) {
-    const XmlElement* p = el.Child("pose");
+  // The pose of `el`'s <pose> child (identity without one), in radians.
+  StatusOr<Eigen::Isometry3d> PoseOf(const XMLElement& el, const std::string& src) {
+    const XMLElement* p = el.FirstChildElement("pose");
     if (!p) return Eigen::Isometry3d::Identity();
-    const std::string rel = p->Attribute("relative_to", p->Attribute("frame"));
+    const std::string line = std::to_string(p->GetLineNum());
+    const std::string rel = Attribute(*p, "relative_to", Attribute(*p, "frame"));
     if (!rel.empty()) {
-      skipped_->push_back(src + ":" + std::to_string(p->line) + ": pose relative to '" + rel +
+      skipped_->push_back(src + ":" + line + ": pose relative to '" + rel +
                           "' read as relative to its parent");
     }
-    std::string text = Trim(p->text);
+    std::string text = Trim(Text(*p));
     auto pose = ParseSdfPose(text);
-    if (!pose.ok()) {
-      return InvalidArgument(src + ":" + std::to_string(p->line) + ": " + pose.status().message());
-    }
-    if (p->Attribute("degrees") == "true") {
+    if (!pose.ok()) return InvalidArgument(src + ":" + line + ": " + pose.status().message());
+    if (Attribute(*p, "degrees") == "true") {
       double v[6];
       Numbers(text, 6, v);
       std::ostringstream rad;
@@ -107,14 +132,15 @@ class SdfReader {
   }
 
   // Models, links and includes inside a world or model whose frame is `frame`.
-  Status Container(const XmlElement& el, const Eigen::Isometry3d& frame, const std::string& prefix,
+  Status Container(const XMLElement& el, const Eigen::Isometry3d& frame, const std::string& prefix,
                    bool wall, const std::string& src, const fs::path& dir) {
-    for (const auto& c : el.children) {
-      if (c->name == "model") {
+    for (const XMLElement* c = el.FirstChildElement(); c; c = c->NextSiblingElement()) {
+      const std::string name = c->Name();
+      if (name == "model") {
         EXOMAP_RETURN_IF_ERROR(Model(*c, frame, prefix, src, dir, nullptr));
-      } else if (c->name == "include") {
+      } else if (name == "include") {
         EXOMAP_RETURN_IF_ERROR(Include(*c, frame, prefix, src));
-      } else if (c->name == "link") {
+      } else if (name == "link") {
         EXOMAP_RETURN_IF_ERROR(Link(*c, frame, prefix, wall, src));
       }
     }
@@ -122,26 +148,27 @@ class SdfReader {
   }
 
   // A model; when it comes from an <include>, the include's pose and name replace its own.
-  Status Model(const XmlElement& el, const Eigen::Isometry3d& parent, const std::string& prefix,
-               const std::string& src, const fs::path& dir, const XmlElement* include) {
-    std::string name = el.Attribute("name");
+  Status Model(const XMLElement& el, const Eigen::Isometry3d& parent, const std::string& prefix,
+               const std::string& src, const fs::path& dir, const XMLElement* include) {
+    std::string name = Attribute(el, "name");
     auto own = PoseOf(el, src);
     if (!own.ok()) return own.status();
     Eigen::Isometry3d pose = parent * *own;
     if (include) {
-      if (const XmlElement* n = include->Child("name")) name = Trim(n->text);
-      if (include->Child("pose")) pose = parent;  // parent already holds the include's pose
+      if (const XMLElement* n = include->FirstChildElement("name")) name = Trim(Text(*n));
+      if (include->FirstChildElement("pose")) pose = parent;  // parent already holds the include's pose
     }
     const std::string full = prefix.empty() ? name : prefix + "/" + name;
     return Container(el, pose, full, IsWallName(name), src, dir);
   }
 
-  Status Include(const XmlElement& el, const Eigen::Isometry3d& parent, const std::string& prefix,
+  // An <include> of a model://NAME, read from the model paths; other URIs are skipped.
+  Status Include(const XMLElement& el, const Eigen::Isometry3d& parent, const std::string& prefix,
                  const std::string& src) {
-    const XmlElement* uri = el.Child("uri");
-    const std::string where = src + ":" + std::to_string(el.line);
+    const XMLElement* uri = el.FirstChildElement("uri");
+    const std::string where = src + ":" + std::to_string(el.GetLineNum());
     if (!uri) return InvalidArgument(where + ": <include> without <uri>");
-    const std::string u = Trim(uri->text);
+    const std::string u = Trim(Text(*uri));
     if (u.rfind("model://", 0) != 0) {
       skipped_->push_back(where + ": include '" + u + "' (only model:// URIs are read offline)");
       return Status::Ok();
@@ -156,6 +183,7 @@ class SdfReader {
     return File(*file, parent * *pose, prefix, &el);
   }
 
+  // NAME/model.sdf in the first model path that holds it.
   StatusOr<fs::path> Resolve(const std::string& model) const {
     std::string tried;
     for (const fs::path& dir : o_.model_paths) {
@@ -166,19 +194,20 @@ class SdfReader {
     return core::NotFound("model://" + model + " not found; tried" + tried);
   }
 
-  Status Link(const XmlElement& el, const Eigen::Isometry3d& model, const std::string& prefix,
+  // The collision (and, with use_visuals, visual) shapes of a <link>.
+  Status Link(const XMLElement& el, const Eigen::Isometry3d& model, const std::string& prefix,
               bool model_is_wall, const std::string& src) {
     auto own = PoseOf(el, src);
     if (!own.ok()) return own.status();
     const Eigen::Isometry3d link = model * *own;
-    const std::string lname = el.Attribute("name");
+    const std::string lname = Attribute(el, "name");
     const bool wall = model_is_wall || IsWallName(lname);
-    std::vector<const XmlElement*> shapes = el.Children("collision");
+    std::vector<const XMLElement*> shapes = Children(el, "collision");
     if (o_.use_visuals) {
-      for (const XmlElement* v : el.Children("visual")) shapes.push_back(v);
+      for (const XMLElement* v : Children(el, "visual")) shapes.push_back(v);
     }
-    for (const XmlElement* c : shapes) {
-      const std::string name = prefix + "/" + lname + "/" + c->Attribute("name");
+    for (const XMLElement* c : shapes) {
+      const std::string name = prefix + "/" + lname + "/" + Attribute(*c, "name");
       auto cp = PoseOf(*c, src);
       if (!cp.ok()) return cp.status();
       EXOMAP_RETURN_IF_ERROR(Geometry(*c, link * *cp, name, wall, src));
@@ -186,31 +215,33 @@ class SdfReader {
     return Status::Ok();
   }
 
-  Status Geometry(const XmlElement& shape, const Eigen::Isometry3d& pose, const std::string& name,
+  // A box or cylinder shape becomes a box; other geometry is listed as skipped.
+  Status Geometry(const XMLElement& shape, const Eigen::Isometry3d& pose, const std::string& name,
                   bool wall, const std::string& src) {
-    const XmlElement* g = shape.Child("geometry");
-    const std::string where = src + ":" + std::to_string(shape.line) + ": " + name;
-    if (!g || g->children.empty()) return InvalidArgument(where + ": no <geometry>");
-    const XmlElement& kind = *g->children.front();
+    const XMLElement* g = shape.FirstChildElement("geometry");
+    const std::string where = src + ":" + std::to_string(shape.GetLineNum()) + ": " + name;
+    if (!g || !g->FirstChildElement()) return InvalidArgument(where + ": no <geometry>");
+    const XMLElement& kind = *g->FirstChildElement();
+    const std::string kind_name = kind.Name();
     SdfBox box{name, wall, pose, Eigen::Vector3d::Zero(), false};
     double v[3];
-    if (kind.name == "box") {
-      const XmlElement* s = kind.Child("size");
-      if (!s || !Numbers(s->text, 3, v) || v[0] <= 0 || v[1] <= 0 || v[2] <= 0) {
+    if (kind_name == "box") {
+      const XMLElement* s = kind.FirstChildElement("size");
+      if (!s || !Numbers(Text(*s), 3, v) || v[0] <= 0 || v[1] <= 0 || v[2] <= 0) {
         return InvalidArgument(where + ": <box><size> needs three positive numbers");
       }
       box.size = {v[0], v[1], v[2]};
-    } else if (kind.name == "cylinder") {
-      const XmlElement* r = kind.Child("radius");
-      const XmlElement* l = kind.Child("length");
-      if (!r || !l || !Numbers(r->text, 1, &v[0]) || !Numbers(l->text, 1, &v[1]) || v[0] <= 0 ||
+    } else if (kind_name == "cylinder") {
+      const XMLElement* r = kind.FirstChildElement("radius");
+      const XMLElement* l = kind.FirstChildElement("length");
+      if (!r || !l || !Numbers(Text(*r), 1, &v[0]) || !Numbers(Text(*l), 1, &v[1]) || v[0] <= 0 ||
           v[1] <= 0) {
         return InvalidArgument(where + ": <cylinder> needs positive <radius> and <length>");
       }
       box.size = {2 * v[0], 2 * v[0], v[1]};
       box.cylinder = true;
     } else {
-      skipped_->push_back(name + ": " + kind.name + " geometry is not imported");
+      skipped_->push_back(name + ": " + kind_name + " geometry is not imported");
       return Status::Ok();
     }
     boxes.push_back(box);

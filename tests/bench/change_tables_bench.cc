@@ -39,7 +39,7 @@
 #include "sim/changes.h"
 #include "sim/mesh.h"
 #include "sim/scenario.h"
-#include "sim/tum_io.h"
+#include "sim/trajectory.h"
 
 namespace exomap {
 namespace {
@@ -219,7 +219,7 @@ core::StatusOr<ScenarioData> Prepare(const std::string& name, uint64_t seed,
     const auto dir = out / spec->sessions[i].name;
     auto session = client::ReadBundle(dir);
     if (!session.ok()) return session.status();
-    auto truth = sim::ReadTum(dir / "ground_truth" / "poses.txt");
+    auto truth = core::ReadTum(dir / "ground_truth" / "poses.txt");
     if (!truth.ok()) return truth.status();
     data.sessions.push_back(
         {spec->sessions[i], std::move(*session), std::move(*truth), (*worlds)[i], false, nullptr});

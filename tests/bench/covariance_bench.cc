@@ -48,7 +48,7 @@
 #include "import/euroc_rig.h"
 #include "tests/core/merge/merge_test_world.h"
 #include "tests/missing_data.h"
-#include "sim/tum_io.h"
+#include "sim/trajectory.h"
 
 namespace exomap::core {
 namespace {
@@ -259,7 +259,7 @@ StatusOr<SimSession> ReadSimSession(const fs::path& dir) {
   auto header = client::ReadBundleHeader(dir);
   if (!header.ok()) return header.status();
   s.header = std::move(*header);
-  auto gt = sim::ReadTum(dir / "ground_truth" / "poses.txt");
+  auto gt = core::ReadTum(dir / "ground_truth" / "poses.txt");
   if (!gt.ok()) return gt.status();
   for (const Vertex& v : s.header.vertices) {
     auto best = std::min_element(gt->begin(), gt->end(), [&](const auto& a, const auto& b) {

@@ -17,7 +17,7 @@
 #include "core/eval/trajectory_metrics.h"
 #include "core/merge/map_merger.h"
 #include "tests/core/merge/merge_test_world.h"
-#include "sim/tum_io.h"
+#include "sim/trajectory.h"
 
 namespace exomap::core::merge {
 namespace {
@@ -44,7 +44,7 @@ fs::path ScenarioDir() {
 
 StatusOr<std::vector<Eigen::Vector3d>> TruthAt(const fs::path& bundle,
                                                const std::vector<Vertex>& vertices) {
-  auto gt = sim::ReadTum(bundle / "ground_truth" / "poses.txt");
+  auto gt = core::ReadTum(bundle / "ground_truth" / "poses.txt");
   if (!gt.ok()) return gt.status();
   std::vector<Eigen::Vector3d> out;
   for (const Vertex& v : vertices) {

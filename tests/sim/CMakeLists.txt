@@ -1,6 +1,6 @@
 # Tests of the simulator (sim/): they link its library exomap_sim.
-exomap_add_test(tum_io_test SOURCES tum_io_test.cc LIBS exomap_sim
-  DATA_TESTS TumIoTest.ReadsRealEurocFilesWithTheirPathLengths)
+exomap_add_test(sim_trajectory_test SOURCES trajectory_test.cc LIBS exomap_sim
+  DATA_TESTS TrajectoryTest.RealEurocFlightHasThePapersPathLength)
 exomap_add_test(occupancy_import_test SOURCES occupancy_import_test.cc LIBS exomap_sim
   DATA_TESTS OccupancyImportTest.WillowBuildingImportsWithLabels)
 exomap_add_test(sdf_import_test SOURCES sdf_import_test.cc LIBS exomap_sim

@@ -105,9 +105,9 @@ TEST(EurocScenarioTest, OneFlightUsesRealGroundTruthAndRealOdometry) {
   const auto& vs = r.session.header.vertices;
   ASSERT_GE(vs.size(), 15u);
   EXPECT_LE(vs.size(), 25u);
-  auto gt = ReadTum(kData / "euroc_groundtruth/V1_01_easy.txt");
-  auto est = ReadTum(kData / "euroc_estimates/vislam_V1_01_run0.txt");
-  auto written = ReadTum(out / "V1_01/ground_truth/poses.txt");
+  auto gt = core::ReadTum(kData / "euroc_groundtruth/V1_01_easy.txt");
+  auto est = core::ReadTum(kData / "euroc_estimates/vislam_V1_01_run0.txt");
+  auto written = core::ReadTum(out / "V1_01/ground_truth/poses.txt");
   ASSERT_TRUE(gt.ok() && est.ok() && written.ok());
   ASSERT_EQ(written->size(), vs.size());
   EXPECT_GT(PathLength(*written), 30.0);  // most of the 58.6 m flight, not a truncated start

@@ -3,27 +3,33 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
-#include "tests/missing_data.h"
 #include "sim/import/place_labels.h"
 #include "sim/world.h"
+#include "tests/missing_data.h"
+#include "tests/temp_dir.h"
 
 namespace exomap::sim {
 namespace {
 
 const std::filesystem::path kData = exomap::testing::RealData();
 
-// A P2 image from rows of '#' (occupied, 0) and '.' (free, 254).
-std::string AsciiPgm(const std::vector<std::string>& rows) {
-  std::ostringstream s;
-  s << "P2\n# test map\n" << rows[0].size() << " " << rows.size() << "\n255\n";
-  for (const auto& r : rows) {
-    for (char c : r) s << (c == '#' ? 0 : 254) << ' ';
-    s << '\n';
+// A grey image from rows of '#' (occupied, 0) and '.' (free, 254).
+cv::Mat MapImage(const std::vector<std::string>& rows) {
+  cv::Mat image(static_cast<int>(rows.size()), static_cast<int>(rows[0].size()), CV_8UC1);
+  for (int r = 0; r < image.rows; ++r) {
+    for (int c = 0; c < image.cols; ++c) image.at<uint8_t>(r, c) = rows[r][c] == '#' ? 0 : 254;
   }
-  return s.str();
+  return image;
+}
+
+// `image` written by OpenCV as a binary PGM file in a scratch folder, as map_server saves.
+std::filesystem::path WrittenPgm(const cv::Mat& image, const std::string& name) {
+  const std::filesystem::path path = exomap::testing::ScratchDir("occupancy-" + name) / (name + ".pgm");
+  EXPECT_TRUE(cv::imwrite(path.string(), image, {cv::IMWRITE_PXM_BINARY, 1}));
+  return path;
 }
 
 // True when (x, y) lies inside the footprint of a wall slab.
@@ -50,7 +56,7 @@ TEST(OccupancyImportTest, WallsCoverExactlyTheOccupiedCellsWithFewRectangles) {
       "#..###...#",
       "#........#",
       "##########"};
-  auto img = ParsePgm(AsciiPgm(rows), "mem.pgm");
+  auto img = ReadOccupancyImage(WrittenPgm(MapImage(rows), "room"));
   ASSERT_TRUE(img.ok()) << img.status().ToString();
   OccupancyImportOptions opt;
   opt.resolution = 0.1;
@@ -79,11 +85,9 @@ TEST(OccupancyImportTest, WallsCoverExactlyTheOccupiedCellsWithFewRectangles) {
   EXPECT_DOUBLE_EQ(floor.ceiling_z, 2.4);
 }
 
-TEST(OccupancyImportTest, BinaryP5AndSpeckRemoval) {
-  std::string pgm = "P5\n4 3\n255\n";
-  const unsigned char px[] = {0, 255, 255, 255, 255, 255, 255, 0, 255, 255, 0, 0};
-  pgm.append(reinterpret_cast<const char*>(px), sizeof(px));
-  auto img = ParsePgm(pgm, "p5");
+TEST(OccupancyImportTest, BinaryPgmAndSpeckRemoval) {
+  const auto pgm = WrittenPgm(MapImage({"#...", "...#", "..##"}), "specks");
+  auto img = ReadOccupancyImage(pgm);
   ASSERT_TRUE(img.ok()) << img.status().ToString();
   OccupancyImportOptions opt;
   opt.min_component_cells = 2;  // the lone corner cell goes, the 3-cell blob stays
@@ -94,17 +98,29 @@ TEST(OccupancyImportTest, BinaryP5AndSpeckRemoval) {
   EXPECT_FALSE(Covered(res->world, 0.025, 0.125));  // the removed speck (row 0, col 0)
 }
 
+TEST(OccupancyImportTest, AsciiPgmWithCommentAndSmallMaxvalIsScaled) {
+  auto img = DecodeOccupancyImage("P2\n# a map\n2 1\n100\n50 100\n", "p2.pgm");
+  ASSERT_TRUE(img.ok()) << img.status().ToString();
+  ASSERT_EQ(img->pixels.size(), 2u);
+  EXPECT_EQ(img->max_value, 255);
+  EXPECT_NEAR(img->pixels[0], 127, 1);  // half of maxval 100: half occupied
+  EXPECT_EQ(img->pixels[1], 255);
+}
+
 TEST(OccupancyImportTest, MalformedInputGivesClearErrors) {
-  EXPECT_NE(ParsePgm("P6\n1 1\n255\nx", "a.pgm").status().message().find("a.pgm"),
-            std::string::npos);
-  EXPECT_FALSE(ParsePgm("P5\n10 10\n255\nabc", "t.pgm").ok());  // truncated
-  EXPECT_FALSE(ParsePgm("P2\n2 1\n255\n0", "s.pgm").ok());      // missing pixel
-  EXPECT_FALSE(ParsePgm("P2\n2 1\n255\n0 300", "m.pgm").ok());  // above maxval
-  EXPECT_FALSE(ParsePgm("P5\n0 4\n255\n", "z.pgm").ok());
-  EXPECT_EQ(ReadPgm("/nonexistent.pgm").status().code(), core::StatusCode::kNotFound);
+  const auto colour = DecodeOccupancyImage("P6\n1 1\n255\nxyz", "a.pgm");
+  ASSERT_FALSE(colour.ok());
+  EXPECT_NE(colour.status().message().find("a.pgm: has 3 channels"), std::string::npos)
+      << colour.status().message();
+  EXPECT_FALSE(DecodeOccupancyImage("P5\n10 10\n255\nabc", "t.pgm").ok());  // truncated
+  EXPECT_FALSE(DecodeOccupancyImage("P2\n2 1\n255\n0", "s.pgm").ok());      // missing pixel
+  EXPECT_FALSE(DecodeOccupancyImage("P2\n2 1\n255\n0 300", "m.pgm").ok());  // above maxval
+  EXPECT_FALSE(DecodeOccupancyImage("P5\n0 4\n255\n", "z.pgm").ok());
+  EXPECT_FALSE(DecodeOccupancyImage("", "empty.pgm").ok());
+  EXPECT_EQ(ReadOccupancyImage("/nonexistent.pgm").status().code(), core::StatusCode::kNotFound);
   OccupancyImportOptions bad;
   bad.resolution = 0;
-  auto img = ParsePgm("P2\n1 1\n255\n0", "one");
+  auto img = DecodeOccupancyImage("P2\n1 1\n255\n0\n", "one");
   ASSERT_TRUE(img.ok());
   EXPECT_FALSE(ImportOccupancyImage(*img, bad).ok());
 }

@@ -105,8 +105,8 @@ TEST(Scenario, GivenTrajectoryIsFollowedAsGivenWithItsEstimateAsOdometry) {
     p.pose.translation *= 1.1;
     est.push_back(p);
   }
-  ASSERT_TRUE(WriteTumFile(d / "truth.txt", truth).ok());
-  ASSERT_TRUE(WriteTumFile(d / "est.txt", est).ok());
+  ASSERT_TRUE(core::WriteTumFile(d / "truth.txt", truth).ok());
+  ASSERT_TRUE(core::WriteTumFile(d / "est.txt", est).ok());
   Write(d / "walk.yaml",
         "trajectory: truth.txt\nestimate: est.txt\n"
         "transform: {translation: [1.0, 2.0, 1.2], yaw_deg: 0}\n");

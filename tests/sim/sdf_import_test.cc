@@ -7,7 +7,6 @@
 #include <fstream>
 
 #include "tests/missing_data.h"
-#include "sim/import/mini_xml.h"
 #include "sim/world.h"
 #include "tests/temp_dir.h"
 
@@ -21,28 +20,6 @@ using exomap::testing::ScratchDir;  // tests/temp_dir.h: removed when the test e
 void Write(const fs::path& p, const std::string& text) {
   fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
-}
-
-TEST(MiniXmlTest, ParsesAttributesTextCommentsAndReportsMismatchedTags) {
-  auto doc = ParseXml(
-      "<?xml version='1.0'?>\n<!-- c -->\n<a x=\"1\" y='&lt;2&gt;'>\n  hi &amp; <b/>"
-      "<![CDATA[<raw>]]><c k='v'>t</c>\n</a>\n",
-      "m.xml");
-  ASSERT_TRUE(doc.ok()) << doc.status().ToString();
-  EXPECT_EQ((*doc)->Attribute("y"), "<2>");
-  EXPECT_NE((*doc)->text.find("hi & "), std::string::npos);
-  EXPECT_NE((*doc)->text.find("<raw>"), std::string::npos);
-  ASSERT_NE((*doc)->Child("c"), nullptr);
-  EXPECT_EQ((*doc)->Child("c")->line, 4);
-  EXPECT_EQ((*doc)->Children("b").size(), 1u);
-
-  auto bad = ParseXml("<a>\n<b>\n</a>", "bad.xml");
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("bad.xml:3"), std::string::npos) << bad.status().message();
-  EXPECT_FALSE(ParseXml("<a x=1></a>", "q").ok());
-  EXPECT_FALSE(ParseXml("<a>", "open").ok());
-  EXPECT_FALSE(ParseXml("<a/><b/>", "two").ok());
-  EXPECT_FALSE(ParseXml("", "empty").ok());
 }
 
 TEST(SdfImportTest, NestedModelIncludeLinkAndCollisionPosesCompose) {
@@ -126,6 +103,17 @@ TEST(SdfImportTest, MalformedInputNamesFileAndLine) {
   auto a = ImportSdfWorld(dir / "a.sdf", {});
   ASSERT_FALSE(a.ok());
   EXPECT_NE(a.status().message().find("a.sdf:2"), std::string::npos) << a.status().message();
+  Write(dir / "tags.sdf", "<sdf><model name='m'>\n<link name='l'>\n</model></sdf>");
+  auto tags = ImportSdfWorld(dir / "tags.sdf", {});
+  ASSERT_FALSE(tags.ok());
+  // The line of the element left open, which the closing tag mismatches.
+  EXPECT_NE(tags.status().message().find("tags.sdf:2: not well-formed XML"), std::string::npos)
+      << tags.status().message();
+  EXPECT_NE(tags.status().message().find("link"), std::string::npos) << tags.status().message();
+  Write(dir / "root.sdf", "<world name='w'/>");
+  auto root = ImportSdfWorld(dir / "root.sdf", {});
+  ASSERT_FALSE(root.ok());
+  EXPECT_NE(root.status().message().find("root element is <world>"), std::string::npos);
   Write(dir / "b.sdf", "<sdf><model name='m'><link name='l'><collision name='c'><geometry>"
                        "<box><size>1 -1 1</size></box></geometry></collision></link></model></sdf>");
   EXPECT_FALSE(ImportSdfWorld(dir / "b.sdf", {}).ok());

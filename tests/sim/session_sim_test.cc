@@ -267,7 +267,7 @@ TEST(SessionSim, GroundTruthPosesLineUpWithTheVertices) {
   const fs::path dir = ScratchDir("gt");
   auto r = RunWalk(w, w, walk, SmallRun(5), dir);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
-  auto gt = ReadTum(dir / "ground_truth" / "poses.txt");
+  auto gt = core::ReadTum(dir / "ground_truth" / "poses.txt");
   ASSERT_TRUE(gt.ok()) << gt.status().ToString();
   auto header = client::ReadBundleHeader(dir);
   ASSERT_TRUE(header.ok()) << header.status().ToString();

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "tests/missing_data.h"
+
 namespace exomap::core {
 namespace {
 
@@ -85,6 +87,21 @@ TEST(TumTest, MissingFileIsNotFoundAndNamesThePath) {
   ASSERT_FALSE(t.ok());
   EXPECT_EQ(t.status().code(), StatusCode::kNotFound);
   EXPECT_NE(t.status().message().find("/nonexistent/exomap/est.txt"), std::string::npos);
+}
+
+TEST(TumTest, ReadsRealEurocGroundTruthAndBothKindsOfEstimate) {
+  const std::filesystem::path data = exomap::testing::RealData();
+  const std::string missing = exomap::testing::MissingData(
+      {data / "euroc_groundtruth" / "V1_02_medium.txt", data / "euroc_estimates"});
+  if (!missing.empty()) GTEST_SKIP() << missing << "; skipping the EuRoC files";
+  for (const char* file : {"euroc_groundtruth/V1_02_medium.txt",  // "# timestamp(s) ..." header
+                           "euroc_estimates/vinsmono_V2_01.txt",  // "%.18e" numbers
+                           "euroc_estimates/vislam_V1_01_run0.txt"}) {  // no header
+    auto trajectory = ReadTum(data / file);
+    ASSERT_TRUE(trajectory.ok()) << trajectory.status().ToString();
+    EXPECT_GT(trajectory->size(), 2000u) << file;
+    EXPECT_GT(trajectory->front().t, 1.4e9) << file;  // seconds since 1970, read in full
+  }
 }
 
 }  // namespace
