@@ -11,8 +11,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./deploy/install-deps.sh
-echo "== building (first time: several minutes)"
-./deploy/build.sh >/dev/null
+echo "== building exomapd, exomap and exomap-sim (first time: several minutes)"
+# Only the three tools this script runs, not the test suite (deploy/test.sh builds that).
+./deploy/build.sh exomapd exomap exomap-sim >/dev/null
 BIN=${EXOMAP_BUILD_DIR:-build}/bin
 
 WORK=${EXOMAP_QUICKSTART_DIR:-out/quickstart}
