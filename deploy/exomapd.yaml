@@ -36,6 +36,11 @@ plan_timeout_seconds: 2
 # Log level on stderr: trace, debug, info, warn or error. Default info.
 log_level: info
 
+# Log format on stderr: text (a line of time, level and message) or json (one object a
+# line, {"time", "level", "message"}, for journald forwarders and log collectors). The
+# flag --log-format overrides it. Default text.
+log_format: text
+
 # Limits on the content of one upload (refused with INVALID_ARGUMENT or RESOURCE_EXHAUSTED).
 upload_limits:
   max_image_width: 4096      # pixels; the calibration and every image must be within it
@@ -99,6 +104,14 @@ background_nice: 10
 # elevation map, roadmap; the settled octree only during a merge), whose size follows the
 # building, not the number of walks. Default 64 MiB.
 map_cache_bytes: 67108864
+
+# How a session that a merge moved (one of the newest active_sessions) gets its volumetric
+# map at its new poses. cast: its rays are cast again, on every core; the lifelong map and
+# every change report are exactly those of replaying all walks from nothing. resample: its
+# stored submap is re-placed by a rigid correction per few keyframes (cast again where that
+# bends it more than a voxel): about 4x cheaper per moved session, but surfaces may land
+# half a voxel off and some of those shifts are reported as changes. Default cast.
+moved_session_maps: cast
 
 # Keyframes whose features are extracted, or whose place candidates are registered, at
 # once during a merge. 0 uses every core. The merge's result does not depend on it.

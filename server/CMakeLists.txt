@@ -27,6 +27,7 @@ add_library(exomap_server STATIC
   handlers/version_handlers.cc
   handlers/map_export_handlers.cc
   client_text.cc
+  json_log_format.cc
   session_id.cc
   store_lock.cc
   auth/roles.cc

@@ -196,12 +196,14 @@ core::Status LoadConfigFile(const std::string& path, ServerConfig* config) {
     else if (key == "shutdown_grace_seconds") s = ReadScalar(v, key, &config->shutdown_grace_seconds);
     else if (key == "plan_timeout_seconds") s = ReadScalar(v, key, &config->plan_timeout_seconds);
     else if (key == "log_level") s = ReadScalar(v, key, &config->log_level);
+    else if (key == "log_format") s = ReadScalar(v, key, &config->log_format);
     else if (key == "upload_limits") s = ReadLimits(v, &config->upload_limits);
     else if (key == "active_sessions") s = ReadScalar(v, key, &config->active_sessions);
     else if (key == "automatic_retries") s = ReadScalar(v, key, &config->automatic_retries);
     else if (key == "merge_limits") s = ReadMergeLimits(v, &config->merge_limits);
     else if (key == "background_nice") s = ReadScalar(v, key, &config->background_nice);
     else if (key == "map_cache_bytes") s = ReadScalar(v, key, &config->map_cache_bytes);
+    else if (key == "moved_session_maps") s = ReadScalar(v, key, &config->moved_session_maps);
     else if (key == "workers") s = ReadScalar(v, key, &config->workers);
     else if (key == "benchmark_full_replay") s = ReadScalar(v, key, &config->benchmark_full_replay);
     else if (key == "calls") s = ReadCalls(v, &config->calls);
@@ -238,6 +240,12 @@ core::Status ValidateConfig(const ServerConfig& config) {
   }
   if (config.blob_cache_bytes < 0) return core::InvalidArgument("blob_cache_bytes must be >= 0");
   if (config.map_cache_bytes < 0) return core::InvalidArgument("map_cache_bytes must be >= 0");
+  if (config.log_format != "text" && config.log_format != "json") {
+    return core::InvalidArgument("log_format must be 'text' or 'json'");
+  }
+  if (config.moved_session_maps != "cast" && config.moved_session_maps != "resample") {
+    return core::InvalidArgument("moved_session_maps must be 'cast' or 'resample'");
+  }
   if (config.workers < 0 || config.workers > 256) {
     return core::InvalidArgument("workers must be 0 (every core) to 256");
   }

@@ -42,6 +42,7 @@ struct ServerConfig {
   int shutdown_grace_seconds = 10;             // in-flight RPCs get this long on SIGTERM
   double plan_timeout_seconds = 2.0;           // PlanPath stops by then (or the call's deadline)
   std::string log_level = "info";              // trace, debug, info, warn, error
+  std::string log_format = "text";             // text, or json: one JSON object a line
   core::UploadLimits upload_limits;            // per-upload content limits
   int active_sessions = 3;                     // newest map-frame sessions a merge may move
   // Times a session refused by the merge's own checks is merged again by itself, each after
@@ -54,6 +55,9 @@ struct ServerConfig {
   // that Localize, TrackSession and PlanPath get the cores first (0: same priority).
   int background_nice = 10;
   int64_t map_cache_bytes = 64ll << 20;        // session octrees kept in memory
+  // How a session a merge moved gets its octree: "cast" (its rays again, exact) or
+  // "resample" (its stored submap re-placed, cheaper, may report surface shifts as changes).
+  std::string moved_session_maps = "cast";
   bool benchmark_full_replay = false;          // benchmark baseline: re-fold everything
   int workers = 0;                             // keyframes processed at once; 0: every core
   CallsConfig calls;

@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <csignal>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "server/config.h"
+#include "server/json_log_format.h"
 #include "server/server.h"
 
 // jemalloc (linked into exomapd) reads its options from this symbol. Freed pages are kept
@@ -48,24 +50,31 @@ int ExitOnParseError(CLI::App& app, const CLI::ParseError& e) {
   return 2;
 }
 
-void SetUpLogging(const std::string& level) {
-  auto logger = spdlog::stderr_color_mt("exomapd");
+// Logs go to stderr: coloured text lines, or one JSON object a line (format "json").
+void SetUpLogging(const std::string& level, const std::string& format) {
+  auto logger = format == "json" ? spdlog::stderr_logger_mt("exomapd")
+                                 : spdlog::stderr_color_mt("exomapd");
   spdlog::set_default_logger(logger);
   spdlog::set_level(spdlog::level::from_str(level));
-  spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  if (format == "json") {
+    spdlog::set_formatter(exomap::server::JsonLogFormatter());
+  } else {
+    spdlog::set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"exomapd: lifelong map server for self-balancing exoskeletons"};
-  std::string config_path, store, listen, log_level;
+  std::string config_path, store, listen, log_level, log_format;
   app.add_option("--config", config_path, "YAML config file (see deploy/exomapd.yaml)");
   app.add_option("--store", store, "SQLite store file (default: " +
                                        exomap::server::DefaultStorePath() + ")");
   app.add_option("--listen", listen, "HOST:PORT to listen on (default 127.0.0.1:50051; port 0 "
                                      "picks a free one)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn or error");
+  app.add_option("--log-format", log_format, "text (default) or json (one object a line)");
   app.set_version_flag("--version", "exomapd " EXOMAP_VERSION);
   try {
     app.parse(argc, argv);
@@ -91,11 +100,12 @@ int main(int argc, char** argv) {
   if (!store.empty()) config.store_path = store;
   if (!listen.empty()) config.listen = listen;
   if (!log_level.empty()) config.log_level = log_level;
+  if (!log_format.empty()) config.log_format = log_format;
   if (exomap::core::Status valid = exomap::server::ValidateConfig(config); !valid.ok()) {
     std::cerr << "exomapd: " << valid.message() << "\n";
     return 2;
   }
-  SetUpLogging(config.log_level);
+  SetUpLogging(config.log_level, config.log_format);
 
   sigset_t signals = BlockSignals();
   auto server = exomap::server::ExomapServer::Start(config);

@@ -51,6 +51,9 @@ std::pair<core::merge::MergeOptions, core::pipeline::MapLayerOptions> PipelineOp
   core::pipeline::MapLayerOptions layers;
   layers.active_sessions = config.active_sessions;
   layers.session_maps.cache_bytes = config.map_cache_bytes;
+  layers.session_maps.moved = config.moved_session_maps == "resample"
+                                  ? core::pipeline::MovedSessionMaps::kResample
+                                  : core::pipeline::MovedSessionMaps::kCast;
   layers.full_replay = config.benchmark_full_replay;
   layers.workers = config.workers;
   if (config.benchmark_full_replay) {

@@ -2,19 +2,15 @@
 
 #include "core/change/change_detection.h"
 
-#include <chrono>
 #include <cmath>
 
 #include "core/change/octree_voxels.h"
+#include "core/common/stopwatch.h"
 
 namespace exomap::core::change {
 namespace {
 
 using octomap::OcTree;
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Log-odds thresholds of ChangeOptions.
 struct Evidence {
@@ -106,7 +102,7 @@ Status CheckInputs(const OcTree* prior, const OcTree& current, const ChangeOptio
 
 StatusOr<ChangeResult> DetectChanges(const OcTree* prior, const OcTree& current,
                                      const ChangeOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch watch;
   EXOMAP_RETURN_IF_ERROR(CheckInputs(prior, current, options));
   const double resolution = current.getResolution();
   ChangeResult result;
@@ -150,7 +146,7 @@ StatusOr<ChangeResult> DetectChanges(const OcTree* prior, const OcTree& current,
   counts.lifelong_occupied = CountOccupiedVoxels(*result.lifelong);
   result.removed = OccupiedTreeFromKeys(removed, resolution);
   result.added = OccupiedTreeFromKeys(added, resolution);
-  result.seconds = SecondsSince(start);
+  result.seconds = watch.Seconds();
   return result;
 }
 

@@ -3,19 +3,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <chrono>
 #include <set>
 
+#include "core/common/stopwatch.h"
 #include "core/pipeline/layer_parts.h"
 
 namespace exomap::core::pipeline {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The map-frame sessions, other than the merged one, whose place in the fold changed: moved
 // beyond the tolerance, or linked to the map by this merge.
@@ -176,24 +170,24 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
   r.moved = plan.moved;
   r.settled_rebuilt = plan.settled_rebuilt;
   r.replayed = plan.refold;
-  Clock::time_point start = Clock::now();
+  Stopwatch stage;
   EXOMAP_RETURN_IF_ERROR(PlaceAtOnce(store, next, plan));
-  r.seconds_octree = SecondsSince(start);
-  start = Clock::now();
+  r.seconds_octree = stage.Seconds();
+  stage.Restart();
   EXOMAP_RETURN_IF_ERROR(Settle(store, next, plan, layers, r));
-  r.seconds_settle = SecondsSince(start);
+  r.seconds_settle = stage.Seconds();
 
   // The lifelong map: the new session folded onto head's, or the active sessions re-folded
   // onto the settled layer when the fold before the new session changed.
-  start = Clock::now();
+  stage.Restart();
   std::vector<std::shared_ptr<const octomap::OcTree>> trees;
   for (const std::string& id : r.replayed ? active_ids : std::vector<std::string>{session_id}) {
     auto tree = OctreeOf(store, next, id);
     if (!tree.ok()) return tree.status();
     trees.push_back(*tree);
   }
-  r.seconds_octree += SecondsSince(start);
-  start = Clock::now();
+  r.seconds_octree += stage.Seconds();
+  stage.Restart();
   StatusOr<change::ChangeResult> changes = [&]() -> StatusOr<change::ChangeResult> {
     if (!r.replayed)
       return change::DetectChanges(head_.lifelong.get(), *trees.back(), options_.change);
@@ -202,7 +196,7 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
     return change::ReplayLifelong(layers.settled.get(), raw, options_.change);
   }();
   if (!changes.ok()) return changes.status();
-  r.seconds_change = SecondsSince(start);
+  r.seconds_change = stage.Seconds();
   r.sessions_folded += trees.size();
   r.removed_voxels = changes->counts.removed;
   r.added_voxels = changes->counts.added;
@@ -227,13 +221,13 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
       head_.elevation != nullptr && !r.settled_rebuilt && !(options_.full_replay && r.replayed);
   if (incremental) r.changed_regions = regions;
 
-  start = Clock::now();
+  stage.Restart();
   const Eigen::AlignedBox3d changed = Union(boxes);
   layers.elevation = ComputeElevation(*layers.lifelong, *clusters, head_.elevation.get(),
                                       incremental ? &changed : nullptr, options_.terrain);
-  r.seconds_terrain = SecondsSince(start);
+  r.seconds_terrain = stage.Seconds();
 
-  start = Clock::now();
+  stage.Restart();
   auto roadmap = ComputeRoadmap(*layers.elevation, *layers.lifelong, next, head_.roadmap.get(),
                                 r.changed_regions, options_.planner, &r.roadmap_repaired);
   if (roadmap.ok()) {
@@ -243,7 +237,7 @@ StatusOr<MapLayers> MapLayerBuilder::Compute(SessionStore& store, const MapState
     spdlog::warn("map version {} has no roadmap: {}", next.version, roadmap.status().message());
     layers.roadmap.reset();
   }
-  r.seconds_roadmap = SecondsSince(start);
+  r.seconds_roadmap = stage.Seconds();
   r.octrees = session_maps_.TakeCounters();
   return layers;
 }

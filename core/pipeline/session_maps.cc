@@ -2,20 +2,14 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <optional>
 
 #include "core/change/submap_placement.h"
 #include "core/common/parallel.h"
+#include "core/common/stopwatch.h"
 
 namespace exomap::core::pipeline {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 void Add(const SessionMapCounters& part, SessionMapCounters& sum) {
   sum.cache_hits += part.cache_hits;
@@ -92,12 +86,12 @@ StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::strin
       stored->poses, poses, options_.vertices_per_piece, options_.bend_tolerance.lever_arm);
   if (correction && correction->identity) return stored;
   if (correction && correction->worst_residual <= options_.bend_tolerance.distance) {
-    const Clock::time_point start = Clock::now();
+    const Stopwatch watch;
     SessionSubmap placed;
     placed.poses = poses;
     placed.tree = change::WarpOctree(*stored->tree, *correction);
     ++counters->resampled;
-    counters->seconds_resample += SecondsSince(start);
+    counters->seconds_resample += watch.Seconds();
     return placed;
   }
   spdlog::info(
@@ -112,7 +106,7 @@ StatusOr<SessionSubmap> SessionMaps::StoredOrBuilt(SessionStore& store,
                                                    const std::map<int64_t, Pose>& poses,
                                                    int workers,
                                                    SessionMapCounters* counters) const {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   StatusOr<std::string> bytes = store.GetSubmap(session_id);
   if (bytes.status().code() == StatusCode::kNotFound) {
     return BuildAndStore(store, session_id, poses, workers, counters);
@@ -120,7 +114,7 @@ StatusOr<SessionSubmap> SessionMaps::StoredOrBuilt(SessionStore& store,
   if (!bytes.ok()) return bytes.status();
   StatusOr<SessionSubmap> submap = DeserializeSubmap(*bytes);
   ++counters->loaded;
-  counters->seconds_load += SecondsSince(start);
+  counters->seconds_load += watch.Seconds();
   if (!submap.ok()) {
     spdlog::warn("the stored submap of session {} is unreadable ({}); casting its rays again",
                  session_id, submap.status().message());
@@ -134,13 +128,13 @@ StatusOr<SessionSubmap> SessionMaps::BuildAndStore(SessionStore& store,
                                                    const std::map<int64_t, Pose>& poses,
                                                    int workers,
                                                    SessionMapCounters* counters) const {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch watch;
   StatusOr<SessionSubmap> built =
       BuildSessionSubmap(store, session_id, poses, options_.build, workers);
   if (!built.ok()) return built.status();
   EXOMAP_RETURN_IF_ERROR(store.PutSubmap(session_id, SerializeSubmap(*built)));
   ++counters->built;
-  counters->seconds_build += SecondsSince(start);
+  counters->seconds_build += watch.Seconds();
   return built;
 }
 

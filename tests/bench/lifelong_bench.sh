@@ -27,7 +27,8 @@ Options:
                        walks already simulated there are reused (delete DIR/walks to regenerate)
   --baseline           run the sequence twice: default config, then with
                        `benchmark_full_replay: true`; compare the final maps (cloud point
-                       counts, map-to-map distance, octree files) and planned path lengths
+                       counts, map-to-map distance, octree files), planned path lengths and
+                       every version's change report (added and removed voxels)
   --bin DIR            folder of exomapd, exomap, exomap-sim (default build/bin of the repo,
                        or $EXOMAP_BUILD_DIR/bin)
   --upload-timeout S   bound on each `exomap upload --wait` (default 900 s)
@@ -452,6 +453,13 @@ compare_exports() {
   else
     echo "cloud export failed: $msg"
   fi
+  # Every version's change report, for the per-version comparison with the baseline.
+  local v
+  for v in "${R_VERSION[@]}"; do
+    [[ "$v" =~ ^[0-9]+$ ]] || continue
+    cli changes "$v" --out "$rdir/changes/v$v" >/dev/null 2>&1 ||
+      echo "change report of version $v: export failed"
+  done
   if msg=$(cli export octomap "$rdir/final.bt" 2>&1); then
     BT_BYTES[$mode]=$(stat -c %s "$rdir/final.bt")
     BT_SHA[$mode]=$(sha1sum "$rdir/final.bt" | cut -c1-12)
@@ -483,6 +491,25 @@ compare_exports() {
       PLAN_LEN[$mode:$label]="failed"
       echo "plan from $start to label '$label' failed: $(tr '\n' ' ' <"$pj.err" | cut -c1-300)"
     fi
+  done
+}
+
+# Each version's added and removed voxels in the two runs, side by side: the counts and how
+# many of the default run's lie beyond one voxel of the baseline's (voxel_overlap.py).
+compare_change_reports() {
+  echo
+  echo "== change reports per version: default vs full_replay"
+  local dir v kind line
+  for dir in "$WORK"/run-default/changes/v*; do
+    [ -d "$dir" ] || continue
+    v=${dir##*/v}
+    for kind in added removed; do
+      local a="$dir/$kind.ply" b="$WORK/run-full_replay/changes/v$v/$kind.ply"
+      if [ -f "$a" ] && [ -f "$b" ]; then
+        line=$(python3 tests/bench/voxel_overlap.py --brief --names default full_replay "$a" "$b")
+        echo "version $v $kind: $line"
+      fi
+    done
   done
 }
 
@@ -541,6 +568,7 @@ elif [ "$BASELINE" = 1 ]; then
       "$WORK/run-default/final.ply" "$WORK/run-full_replay/final.ply" ||
       echo "voxel overlap: voxel_overlap.py failed"
   fi
+  compare_change_reports
   for m in default full_replay; do
     echo "[$m] $(grep '^walk #' <<<"${SUMMARY[$m]:-}" || echo 'no summary')"
     echo "[$m] $(grep '^walks uploaded' <<<"${SUMMARY[$m]:-}" || echo 'no summary')"

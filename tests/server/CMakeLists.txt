@@ -1,4 +1,6 @@
 exomap_add_test(server_config_test SOURCES config_test.cc LIBS exomap_server)
+exomap_add_test(server_json_log_format_test SOURCES json_log_format_test.cc
+  LIBS exomap_server nlohmann_json::nlohmann_json)
 exomap_add_test(server_session_convert_test SOURCES convert/session_convert_test.cc
   LIBS exomap_convert exomap_client)
 exomap_add_test(server_navigation_service_test SOURCES navigation_service_test.cc

@@ -72,6 +72,16 @@ TEST(ConfigTest, MapCostKeysAreReadAndChecked) {
   EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("workers"));
 }
 
+TEST(ConfigTest, MovedSessionMapsAreCastUnlessTheConfigSaysResample) {
+  ServerConfig config;
+  EXPECT_EQ(config.moved_session_maps, "cast");
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("moved", "moved_session_maps: resample\n"), &config).ok());
+  EXPECT_EQ(config.moved_session_maps, "resample");
+  EXPECT_TRUE(ValidateConfig(config).ok());
+  config.moved_session_maps = "warp";
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("moved_session_maps"));
+}
+
 TEST(ConfigTest, BackgroundNiceIsReadAndKeptWithinLinuxNiceValues) {
   ServerConfig config;
   EXPECT_EQ(config.background_nice, 10);
