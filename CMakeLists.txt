@@ -52,6 +52,7 @@ endif()
 
 add_subdirectory(proto)
 add_subdirectory(core)
+add_subdirectory(api)
 add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(client)

@@ -1,12 +1,12 @@
-#include "server/convert/localization_convert.h"
+#include "api/localization_convert.h"
 
 #include <cmath>
 #include <exception>
 #include <opencv2/imgcodecs.hpp>
 
-#include "server/convert/session_convert.h"
+#include "api/session_convert.h"
 
-namespace exomap::convert {
+namespace exomap::api {
 namespace {
 
 using core::localization::LocalizeFailure;
@@ -166,4 +166,4 @@ core::localization::Localization FromProto(const v1::LocalizeResponse& in, int64
   return out;
 }
 
-}  // namespace exomap::convert
+}  // namespace exomap::api

@@ -9,7 +9,7 @@
 #include "core/session/session_validation.h"
 #include "exomap/v1/localization.pb.h"
 
-namespace exomap::convert {
+namespace exomap::api {
 
 // Decodes and checks one query keyframe taken with `camera`: PNG images of the camera's size
 // (checked from their headers), the colour image decoded as grey (the depth and right images
@@ -32,4 +32,4 @@ void ToProto(const core::localization::Localization& in, int64_t version,
 // The answer as core holds it (for the client library), and its map version.
 core::localization::Localization FromProto(const v1::LocalizeResponse& in, int64_t* version);
 
-}  // namespace exomap::convert
+}  // namespace exomap::api

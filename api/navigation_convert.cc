@@ -1,9 +1,9 @@
-#include "server/convert/navigation_convert.h"
+#include "api/navigation_convert.h"
 
 #include <cmath>
 #include <string>
 
-namespace exomap::convert {
+namespace exomap::api {
 
 using core::terrain::ElevationMap;
 using core::terrain::GridGeometry;
@@ -95,4 +95,4 @@ core::merge::MapEventKind FromProto(v1::MapEventKind kind) {
   }
 }
 
-}  // namespace exomap::convert
+}  // namespace exomap::api

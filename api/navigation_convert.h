@@ -9,7 +9,7 @@
 #include "core/terrain/elevation_map.h"
 #include "exomap/v1/navigation.pb.h"
 
-namespace exomap::convert {
+namespace exomap::api {
 
 // A rectangle of whole cells of a grid (core's; core::terrain::CellsOverlapping gives the
 // window of a region).
@@ -38,4 +38,4 @@ v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max)
 v1::MapEventKind ToProto(core::merge::MapEventKind kind);
 core::merge::MapEventKind FromProto(v1::MapEventKind kind);
 
-}  // namespace exomap::convert
+}  // namespace exomap::api

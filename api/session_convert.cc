@@ -1,8 +1,8 @@
-#include "server/convert/session_convert.h"
+#include "api/session_convert.h"
 
 #include <cstring>
 
-namespace exomap::convert {
+namespace exomap::api {
 namespace {
 
 std::string CloudToBytes(const std::vector<Eigen::Vector3f>& cloud) {
@@ -262,4 +262,4 @@ core::StatusOr<core::SessionSummary> FromProto(const v1::SessionSummary& in) {
   return out;
 }
 
-}  // namespace exomap::convert
+}  // namespace exomap::api

@@ -11,7 +11,7 @@
 #include "exomap/v1/session.pb.h"
 #include "exomap/v1/session_service.pb.h"
 
-namespace exomap::convert {
+namespace exomap::api {
 
 // core -> proto. Total: every core value has a proto form.
 void ToProto(const core::Pose& in, v1::Pose* out);
@@ -41,4 +41,4 @@ core::SessionState FromProto(v1::SessionState state);
 v1::MergeStage ToProto(core::merge::MergeStage stage);
 core::merge::MergeStage FromProto(v1::MergeStage stage);
 
-}  // namespace exomap::convert
+}  // namespace exomap::api

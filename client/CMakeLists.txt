@@ -2,7 +2,7 @@
 add_library(exomap_client STATIC exomap_client.cc navigation_client.cc exomap_client_maps.cc
   localization_client.cc connection.cc)
 target_link_libraries(exomap_client PUBLIC
-  exomap_core exomap_proto exomap_convert gRPC::grpc++ yaml-cpp nlohmann_json::nlohmann_json)
+  exomap_core exomap_proto exomap_api gRPC::grpc++ yaml-cpp nlohmann_json::nlohmann_json)
 add_subdirectory(bundle)
 add_subdirectory(cli)
 add_subdirectory(examples)

@@ -1,27 +1,12 @@
 #include "client/exomap_client.h"
 
+#include "api/grpc_status.h"
+#include "api/session_convert.h"
 #include "client/bundle/bundle.h"
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "server/convert/session_convert.h"
 
 namespace exomap::client {
 namespace {
-
-core::StatusCode CodeFromGrpc(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK: return core::StatusCode::kOk;
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::OUT_OF_RANGE: return core::StatusCode::kInvalidArgument;
-    case grpc::StatusCode::NOT_FOUND: return core::StatusCode::kNotFound;
-    case grpc::StatusCode::ALREADY_EXISTS: return core::StatusCode::kAlreadyExists;
-    case grpc::StatusCode::FAILED_PRECONDITION: return core::StatusCode::kFailedPrecondition;
-    case grpc::StatusCode::RESOURCE_EXHAUSTED: return core::StatusCode::kResourceExhausted;
-    case grpc::StatusCode::DEADLINE_EXCEEDED: return core::StatusCode::kDeadlineExceeded;
-    case grpc::StatusCode::DATA_LOSS: return core::StatusCode::kDataLoss;
-    case grpc::StatusCode::UNAVAILABLE: return core::StatusCode::kUnavailable;
-    default: return core::StatusCode::kInternal;
-  }
-}
 
 core::StatusOr<core::InterSessionEdge> FromProto(const v1::MapEdge& in) {
   if (in.information_size() != 36) {
@@ -35,27 +20,18 @@ core::StatusOr<core::InterSessionEdge> FromProto(const v1::MapEdge& in) {
   edge.from_vertex = in.from_vertex();
   edge.to_session = in.to_session();
   edge.to_vertex = in.to_vertex();
-  edge.T_from_to = convert::FromProto(in.t_from_to());
+  edge.T_from_to = api::FromProto(in.t_from_to());
   for (int i = 0; i < 36; ++i) edge.information(i / 6, i % 6) = in.information(i);
   return edge;
 }
 
 core::StatusOr<UploadResult> ToResult(const v1::UploadSessionResponse& response) {
-  core::StatusOr<core::SessionSummary> summary = convert::FromProto(response.session());
+  core::StatusOr<core::SessionSummary> summary = api::FromProto(response.session());
   if (!summary.ok()) return summary.status();
   return UploadResult{std::move(summary).value(), response.already_stored()};
 }
 
 }  // namespace
-
-core::Status FromGrpcStatus(const grpc::Status& status) {
-  if (status.ok()) return core::Status::Ok();
-  std::string message = status.error_message();
-  if (status.error_code() == grpc::StatusCode::UNAVAILABLE && message.empty()) {
-    message = "exomapd is not reachable";
-  }
-  return core::Status(CodeFromGrpc(status.error_code()), message);
-}
 
 ExomapClient::ExomapClient(const std::string& address, const ClientOptions& options)
     : ExomapClient(Connection::To(address), options) {}
@@ -82,7 +58,7 @@ core::StatusOr<UploadResult> ExomapClient::UploadBundle(const std::filesystem::p
   v1::UploadSessionResponse response;
   auto writer = sessions_->UploadSession(context.get(), &response);
   v1::UploadSessionRequest request;
-  convert::ToProto(*header, request.mutable_header());
+  api::ToProto(*header, request.mutable_header());
   bool open = writer->Write(request);
   const int total = static_cast<int>(header->vertices.size());
   for (int i = 0; open && i < total; ++i) {
@@ -93,13 +69,13 @@ core::StatusOr<UploadResult> ExomapClient::UploadBundle(const std::filesystem::p
       return keyframe.status();
     }
     request.Clear();
-    convert::ToProto(*keyframe, request.mutable_keyframe());
+    api::ToProto(*keyframe, request.mutable_keyframe());
     open = writer->Write(request);
     if (open && progress) progress(i + 1, total);
   }
   if (open) writer->WritesDone();
   grpc::Status status = writer->Finish();
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return ToResult(response);
 }
 
@@ -108,16 +84,16 @@ core::StatusOr<UploadResult> ExomapClient::UploadSession(const core::Session& se
   v1::UploadSessionResponse response;
   auto writer = sessions_->UploadSession(context.get(), &response);
   v1::UploadSessionRequest request;
-  convert::ToProto(session.header, request.mutable_header());
+  api::ToProto(session.header, request.mutable_header());
   bool open = writer->Write(request);
   for (size_t i = 0; open && i < session.keyframes.size(); ++i) {
     request.Clear();
-    convert::ToProto(session.keyframes[i], request.mutable_keyframe());
+    api::ToProto(session.keyframes[i], request.mutable_keyframe());
     open = writer->Write(request);
   }
   if (open) writer->WritesDone();
   grpc::Status status = writer->Finish();
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return ToResult(response);
 }
 
@@ -128,12 +104,12 @@ core::StatusOr<SessionDetails> ExomapClient::GetSession(const std::string& id, b
   request.set_include_graph(include_graph);
   v1::GetSessionResponse response;
   grpc::Status status = sessions_->GetSession(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
-  core::StatusOr<core::SessionSummary> summary = convert::FromProto(response.session());
+  if (!status.ok()) return api::FromGrpcStatus(status);
+  core::StatusOr<core::SessionSummary> summary = api::FromProto(response.session());
   if (!summary.ok()) return summary.status();
   SessionDetails details{std::move(summary).value(), std::nullopt};
   if (include_graph) {
-    core::StatusOr<core::SessionHeader> header = convert::FromProto(response.header());
+    core::StatusOr<core::SessionHeader> header = api::FromProto(response.header());
     if (!header.ok()) return header.status();
     details.header = std::move(header).value();
   }
@@ -148,9 +124,9 @@ core::StatusOr<std::vector<core::SessionSummary>> ExomapClient::ListSessions() {
     auto context = MakeContext(options_.call_timeout);
     v1::ListSessionsResponse response;
     grpc::Status status = admin_->ListSessions(context.get(), request, &response);
-    if (!status.ok()) return FromGrpcStatus(status);
+    if (!status.ok()) return api::FromGrpcStatus(status);
     for (const v1::SessionSummary& s : response.sessions()) {
-      core::StatusOr<core::SessionSummary> summary = convert::FromProto(s);
+      core::StatusOr<core::SessionSummary> summary = api::FromProto(s);
       if (!summary.ok()) return summary.status();
       all.push_back(std::move(summary).value());
     }
@@ -165,8 +141,8 @@ core::StatusOr<core::SessionSummary> ExomapClient::DeleteSession(const std::stri
   request.set_id(id);
   v1::DeleteSessionResponse response;
   grpc::Status status = admin_->DeleteSession(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
-  return convert::FromProto(response.deleted());
+  if (!status.ok()) return api::FromGrpcStatus(status);
+  return api::FromProto(response.deleted());
 }
 
 core::StatusOr<MergeProgress> ExomapClient::WatchSession(
@@ -179,15 +155,15 @@ core::StatusOr<MergeProgress> ExomapClient::WatchSession(
   v1::MergeProgress message;
   MergeProgress last;
   while (reader->Read(&message)) {
-    last = MergeProgress{convert::FromProto(message.merge_stage()),         message.fraction(),
-                         convert::FromProto(message.state()), message.reason(),
+    last = MergeProgress{api::FromProto(message.merge_stage()),         message.fraction(),
+                         api::FromProto(message.state()), message.reason(),
                          message.keyframes_done(), message.candidates(),
                          message.inter_session_edges(), message.map_version(),
                          message.done()};
     if (on_progress) on_progress(last);
   }
   grpc::Status status = reader->Finish();
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   if (!last.done) return core::Status(core::StatusCode::kUnavailable, "the watch ended before the merge did");
   return last;
 }
@@ -198,10 +174,10 @@ core::StatusOr<Trajectory> ExomapClient::GetTrajectory(const std::string& sessio
   request.set_session_id(session_id);
   v1::GetTrajectoryResponse response;
   grpc::Status status = maps_->GetTrajectory(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   Trajectory trajectory{response.map_version(), response.disconnected(), {}, {}};
   for (const v1::StampedPose& p : response.poses()) {
-    trajectory.poses.push_back({p.vertex_id(), p.timestamp(), convert::FromProto(p.pose())});
+    trajectory.poses.push_back({p.vertex_id(), p.timestamp(), api::FromProto(p.pose())});
   }
   for (const v1::MapEdge& e : response.map_edges()) {
     core::StatusOr<core::InterSessionEdge> edge = FromProto(e);
@@ -217,7 +193,7 @@ core::StatusOr<bool> ExomapClient::IsServing() {
   grpc::health::v1::HealthCheckRequest request;
   grpc::health::v1::HealthCheckResponse response;
   grpc::Status status = stub->Check(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
 }
 

@@ -110,9 +110,6 @@ struct ExportedMap {
 // Called after each keyframe is sent: (keyframes sent, keyframes in total).
 using UploadProgress = std::function<void(int, int)>;
 
-// Turns a gRPC status into a core::Status with the same meaning and message.
-core::Status FromGrpcStatus(const grpc::Status& status);
-
 class ExomapClient {
  public:
   // Creates a client for "host:port" (plaintext, no token). Connecting is lazy: the first

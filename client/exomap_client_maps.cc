@@ -2,8 +2,9 @@
 
 
 #include "client/exomap_client.h"
+#include "api/grpc_status.h"
+#include "api/session_convert.h"
 #include "core/common/file_bytes.h"
-#include "server/convert/session_convert.h"
 
 namespace exomap::client {
 namespace {
@@ -35,7 +36,7 @@ core::StatusOr<std::vector<MapVersion>> ExomapClient::ListVersions(int64_t* head
   auto context = MakeContext(options_.call_timeout);
   v1::ListVersionsResponse response;
   grpc::Status status = admin_->ListVersions(context.get(), v1::ListVersionsRequest(), &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   if (head) *head = response.head();
   std::vector<MapVersion> versions;
   for (const v1::MapVersion& v : response.versions()) versions.push_back(FromProto(v));
@@ -48,7 +49,7 @@ core::StatusOr<core::RollbackResult> ExomapClient::Rollback(int64_t to_version) 
   request.set_to_version(to_version);
   v1::RollbackResponse response;
   grpc::Status status = admin_->Rollback(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   core::RollbackResult result{response.previous_head(), response.head(), {}};
   for (const std::string& id : response.rolled_back_sessions()) {
     result.rolled_back_sessions.push_back(id);
@@ -62,8 +63,8 @@ core::StatusOr<core::SessionSummary> ExomapClient::RemergeSession(const std::str
   request.set_id(id);
   v1::RemergeSessionResponse response;
   grpc::Status status = admin_->RemergeSession(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
-  return convert::FromProto(response.session());
+  if (!status.ok()) return api::FromGrpcStatus(status);
+  return api::FromProto(response.session());
 }
 
 core::StatusOr<VocabularyRetraining> ExomapClient::RetrainVocabulary() {
@@ -71,7 +72,7 @@ core::StatusOr<VocabularyRetraining> ExomapClient::RetrainVocabulary() {
   v1::RetrainVocabularyResponse response;
   grpc::Status status =
       admin_->RetrainVocabulary(context.get(), v1::RetrainVocabularyRequest(), &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return VocabularyRetraining{response.words(), response.training_sessions(),
                               response.keyframes_reindexed(), response.keyframes_indexed(),
                               response.seconds()};
@@ -83,7 +84,7 @@ core::StatusOr<MapChanges> ExomapClient::GetChanges(int64_t version) {
   request.set_version(version);
   v1::GetChangesResponse response;
   grpc::Status status = maps_->GetChanges(context.get(), request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return MapChanges{response.version(), response.resolution(),
                     PointsFromXyz(response.removed_xyz()), PointsFromXyz(response.added_xyz())};
 }
@@ -105,7 +106,7 @@ core::StatusOr<ExportedMap> ExomapClient::ExportMap(MapExportFormat format,
       out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
       result.bytes += static_cast<int64_t>(chunk.data().size());
     }
-    return FromGrpcStatus(reader->Finish());
+    return api::FromGrpcStatus(reader->Finish());
   });
   if (!written.ok()) return written;
   return result;

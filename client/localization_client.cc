@@ -2,10 +2,11 @@
 
 #include <algorithm>
 
+#include "api/grpc_status.h"
+#include "api/localization_convert.h"
+#include "api/session_convert.h"
 #include "client/bundle/bundle.h"
 #include "client/exomap_client.h"
-#include "server/convert/localization_convert.h"
-#include "server/convert/session_convert.h"
 
 namespace exomap::client {
 namespace {
@@ -14,13 +15,13 @@ void ToProto(const LocalizeKeyframe& in, v1::QueryKeyframe* out) {
   out->set_color_image(in.color_png);
   if (!in.depth_png.empty()) out->set_depth_image(in.depth_png);
   if (!in.right_png.empty()) out->set_right_image(in.right_png);
-  if (in.T_odom_base) convert::ToProto(*in.T_odom_base, out->mutable_t_odom_base());
+  if (in.T_odom_base) api::ToProto(*in.T_odom_base, out->mutable_t_odom_base());
   out->set_timestamp(in.timestamp);
 }
 
 LocalizeAnswer FromProto(const v1::LocalizeResponse& response) {
   LocalizeAnswer answer;
-  answer.result = convert::FromProto(response, &answer.version);
+  answer.result = api::FromProto(response, &answer.version);
   return answer;
 }
 
@@ -54,7 +55,7 @@ core::StatusOr<LocalizeAnswer> TrackingStream::Send(const LocalizeKeyframe& keyf
     return core::InvalidArgument("a tracked keyframe needs its odometry pose (T_odom_base)");
   }
   v1::TrackSessionRequest request;
-  if (!camera_sent_) convert::ToProto(camera_, request.mutable_camera());
+  if (!camera_sent_) api::ToProto(camera_, request.mutable_camera());
   ToProto(keyframe, request.mutable_keyframe());
   v1::TrackSessionResponse response;
   if (!stream_->Write(request) || !stream_->Read(&response)) {
@@ -74,7 +75,7 @@ core::Status TrackingStream::Finish() {
   while (stream_->Read(&ignored)) {
   }
   grpc::Status status = stream_->Finish();
-  return status.ok() ? core::Status::Ok() : FromGrpcStatus(status);
+  return status.ok() ? core::Status::Ok() : api::FromGrpcStatus(status);
 }
 
 LocalizationClient::LocalizationClient(std::shared_ptr<grpc::Channel> channel,
@@ -84,13 +85,13 @@ LocalizationClient::LocalizationClient(std::shared_ptr<grpc::Channel> channel,
 core::StatusOr<LocalizeAnswer> LocalizationClient::Localize(
     const std::vector<LocalizeKeyframe>& keyframes, const core::CameraCalibration& camera) {
   v1::LocalizeRequest request;
-  convert::ToProto(camera, request.mutable_camera());
+  api::ToProto(camera, request.mutable_camera());
   for (const LocalizeKeyframe& k : keyframes) ToProto(k, request.add_keyframes());
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout_);
   v1::LocalizeResponse response;
   grpc::Status status = stub_->Localize(&context, request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return FromProto(response);
 }
 

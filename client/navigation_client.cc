@@ -2,8 +2,9 @@
 
 #include <thread>
 
+#include "api/grpc_status.h"
+#include "api/navigation_convert.h"
 #include "client/exomap_client.h"
-#include "server/convert/navigation_convert.h"
 
 namespace exomap::client {
 namespace {
@@ -33,7 +34,7 @@ PlanResult FromProto(const v1::PlanPathResponse& r) {
 }
 
 MapEvent FromProto(const v1::MapEvent& e) {
-  MapEvent event{e.sequence(), e.version(), convert::FromProto(e.event_kind()), e.session_id(), {}};
+  MapEvent event{e.sequence(), e.version(), api::FromProto(e.event_kind()), e.session_id(), {}};
   for (const v1::Region& r : e.changed_regions()) {
     event.changed_regions.push_back({{r.min_x(), r.min_y()}, {r.max_x(), r.max_y()}});
   }
@@ -98,7 +99,7 @@ core::StatusOr<PlanResult> NavigationClient::CallPlan(const v1::PlanPathRequest&
   context.set_deadline(std::chrono::system_clock::now() + options_.plan_timeout);
   v1::PlanPathResponse response;
   grpc::Status status = stub_->PlanPath(&context, request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
+  if (!status.ok()) return api::FromGrpcStatus(status);
   return FromProto(response);
 }
 
@@ -128,12 +129,12 @@ core::StatusOr<ElevationResult> NavigationClient::GetElevationMap(
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + options_.call_timeout);
   v1::GetElevationMapRequest request;
-  if (region) *request.mutable_region() = convert::ToRegionProto(region->min, region->max);
+  if (region) *request.mutable_region() = api::ToRegionProto(region->min, region->max);
   request.set_version(version);
   v1::GetElevationMapResponse response;
   grpc::Status status = stub_->GetElevationMap(&context, request, &response);
-  if (!status.ok()) return FromGrpcStatus(status);
-  core::StatusOr<core::terrain::ElevationMap> map = convert::FromProto(response);
+  if (!status.ok()) return api::FromGrpcStatus(status);
+  core::StatusOr<core::terrain::ElevationMap> map = api::FromProto(response);
   if (!map.ok()) return map.status();
   return ElevationResult{response.version(), std::move(map).value()};
 }
@@ -160,7 +161,7 @@ core::Status NavigationClient::WatchMap(int64_t after_sequence,
   if (canceller) canceller->Detach();
   if (stopped_by_callback || cancelled) return core::Status::Ok();
   if (status.ok()) return core::Status(core::StatusCode::kUnavailable, "the map watch ended");
-  return FromGrpcStatus(status);
+  return api::FromGrpcStatus(status);
 }
 
 Replanner::Replanner(NavigationClient& client, const Eigen::Vector2d& start, PlanGoal goal,

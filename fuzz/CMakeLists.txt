@@ -46,7 +46,7 @@ add_library(exomap_fuzz_parsers STATIC
   ${src}/client/bundle/bundle_writer.cc
   ${src}/client/bundle/bundle_yaml.cc
   ${src}/client/bundle/synthetic_bundle.cc
-  ${src}/server/convert/session_convert.cc
+  ${src}/api/session_convert.cc
   ${src}/server/session_id.cc
   ${src}/server/client_text.cc
   ${proto_srcs}

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "api/session_convert.h"
 #include "bundle_parts.h"
 #include "client/bundle/bundle.h"
 #include "core/io/g2o.h"
@@ -19,7 +20,6 @@
 #include "core/recognition/vocabulary.h"
 #include "exomap/v1/session_service.pb.h"
 #include "seeds.h"
-#include "server/convert/session_convert.h"
 
 namespace fs = std::filesystem;
 using namespace exomap;
@@ -155,10 +155,10 @@ int main(int argc, char** argv) {
 
   // upload_request: the stream's header message and a keyframe message.
   v1::UploadSessionRequest header;
-  convert::ToProto(session.header, header.mutable_header());
+  api::ToProto(session.header, header.mutable_header());
   Write(out / "upload_request", "header", header.SerializeAsString());
   v1::UploadSessionRequest keyframe;
-  convert::ToProto(session.keyframes[0], keyframe.mutable_keyframe());
+  api::ToProto(session.keyframes[0], keyframe.mutable_keyframe());
   Write(out / "upload_request", "keyframe", keyframe.SerializeAsString());
   return failures == 0 ? 0 : 1;
 }

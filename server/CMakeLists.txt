@@ -1,6 +1,4 @@
 # exomap_server: the daemon's services, handlers and config; exomapd is main.cc only.
-add_subdirectory(convert)
-
 add_library(exomap_server STATIC
   call_slots.cc
   config.cc
@@ -37,7 +35,7 @@ add_library(exomap_server STATIC
   auth/audit_log.cc
 )
 target_link_libraries(exomap_server PUBLIC
-  exomap_core exomap_storage exomap_proto exomap_convert
+  exomap_core exomap_storage exomap_proto exomap_api
   gRPC::grpc++ gRPC::grpc++_reflection yaml-cpp spdlog::spdlog OpenSSL::Crypto)
 
 # jemalloc as the daemon's allocator: OctoMap allocates every octree node on its own, and

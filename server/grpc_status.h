@@ -1,5 +1,6 @@
 #pragma once
-// The one mapping from core::Status to gRPC status codes.
+// core::Status to gRPC for the daemon's answers: api::ToGrpcStatus (the one code mapping)
+// with the message made safe to send.
 
 #include <grpcpp/support/status.h>
 
@@ -7,7 +8,7 @@
 
 namespace exomap::server {
 
-// Returns the gRPC status for a core status. The message, which may embed what a client sent
+// Returns the gRPC status for a core status (api::ToGrpcCode). The message, which may embed what a client sent
 // (core's validation quotes ids and labels), is made safe by BoundedMessage: no control
 // bytes, at most 1 KiB.
 grpc::Status ToGrpcStatus(const core::Status& status);

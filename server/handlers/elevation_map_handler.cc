@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <string>
 
-#include "server/convert/navigation_convert.h"
+#include "api/navigation_convert.h"
 #include "server/grpc_status.h"
 #include "server/handlers/navigation_handlers.h"
 #include "server/map_view.h"
@@ -41,13 +41,13 @@ grpc::Status SnapshotOf(ServiceContext& ctx, int64_t version,
 // The cells of the request's region (all without one); INVALID_ARGUMENT when it misses the map.
 grpc::Status WindowOfRequest(const core::terrain::ElevationMap& map,
                              const v1::GetElevationMapRequest& request,
-                             convert::CellWindow* window) {
-  *window = convert::WholeGrid(map.grid);
+                             api::CellWindow* window) {
+  *window = api::WholeGrid(map.grid);
   if (!request.has_region()) return grpc::Status::OK;
   Eigen::Vector2d min, max;
-  core::Status valid = convert::FromProto(request.region(), &min, &max);
+  core::Status valid = api::FromProto(request.region(), &min, &max);
   if (!valid.ok()) return ToGrpcStatus(valid);
-  core::StatusOr<convert::CellWindow> overlap = core::terrain::CellsOverlapping(map.grid, min, max);
+  core::StatusOr<api::CellWindow> overlap = core::terrain::CellsOverlapping(map.grid, min, max);
   if (!overlap.ok()) return ToGrpcStatus(overlap.status());
   *window = *overlap;
   if (window->cell_count() > 0) return grpc::Status::OK;
@@ -60,7 +60,7 @@ grpc::Status WindowOfRequest(const core::terrain::ElevationMap& map,
 }
 
 // RESOURCE_EXHAUSTED when the window's layers would not fit in one message.
-grpc::Status CheckSize(const ServiceContext& ctx, const convert::CellWindow& window,
+grpc::Status CheckSize(const ServiceContext& ctx, const api::CellWindow& window,
                        double resolution) {
   const int64_t max_cells = (ctx.config.max_message_bytes - kResponseOverhead) / kBytesPerCell;
   if (window.cell_count() <= max_cells) return grpc::Status::OK;
@@ -85,11 +85,11 @@ grpc::Status HandleGetElevationMap(ServiceContext& ctx, const v1::GetElevationMa
                                            : "map version " + std::to_string(snap->version) +
                                                  " has no elevation map");
   }
-  convert::CellWindow window;
+  api::CellWindow window;
   if (grpc::Status s = WindowOfRequest(*snap->elevation, request, &window); !s.ok()) return s;
   if (grpc::Status s = CheckSize(ctx, window, snap->elevation->grid.resolution); !s.ok()) return s;
   response->set_version(snap->version);
-  convert::ToProto(*snap->elevation, window, response);
+  api::ToProto(*snap->elevation, window, response);
   return grpc::Status::OK;
 }
 

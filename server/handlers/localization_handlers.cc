@@ -5,9 +5,9 @@
 #include <chrono>
 #include <optional>
 
+#include "api/localization_convert.h"
+#include "api/session_convert.h"
 #include "core/localization/walk_tracker.h"
-#include "server/convert/localization_convert.h"
-#include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/map_view.h"
 
@@ -42,7 +42,7 @@ grpc::Status HandleLocalize(ServiceContext& ctx, const v1::LocalizeRequest& requ
                             v1::LocalizeResponse* response) {
   const auto start = std::chrono::steady_clock::now();
   const core::localization::LocalizeOptions options = OptionsOf(ctx);
-  auto keyframes = convert::FromProto(request, options.max_keyframes, ctx.config.upload_limits);
+  auto keyframes = api::FromProto(request, options.max_keyframes, ctx.config.upload_limits);
   if (!keyframes.ok()) return ToGrpcStatus(keyframes.status());
   auto head = LocalizableHead(ctx);
   if (!head.ok()) return ToGrpcStatus(head.status());
@@ -50,7 +50,7 @@ grpc::Status HandleLocalize(ServiceContext& ctx, const v1::LocalizeRequest& requ
   auto answer = core::localization::Localize(*keyframes, *snapshot.localization, snapshot.state,
                                              *ctx.store, options);
   if (!answer.ok()) return ToGrpcStatus(answer.status());
-  convert::ToProto(*answer, snapshot.version, response);
+  api::ToProto(*answer, snapshot.version, response);
   spdlog::debug("localize: {} keyframe(s), {} at version {} ({:.1f} ms)", keyframes->size(),
                 answer->localized() ? "localized"
                                     : core::localization::LocalizeFailureName(answer->failure),
@@ -67,7 +67,7 @@ grpc::Status HandleTrackSession(
   while (!rpc->IsCancelled() && stream->Read(&request)) {
     const int index = static_cast<int>(tracker.keyframes());
     if (request.has_camera()) {
-      auto parsed = convert::FromProto(request.camera());
+      auto parsed = api::FromProto(request.camera());
       if (!parsed.ok()) return ToGrpcStatus(parsed.status());
       if (core::Status s = core::ValidateCalibration(*parsed, ctx.config.upload_limits); !s.ok()) {
         return ToGrpcStatus(s);
@@ -79,7 +79,7 @@ grpc::Status HandleTrackSession(
       return ToGrpcStatus(core::InvalidArgument("message " + std::to_string(index) +
                                                 " holds no keyframe"));
     }
-    auto keyframe = convert::FromProto(request.keyframe(), *camera, index,
+    auto keyframe = api::FromProto(request.keyframe(), *camera, index,
                                        /*need_odometry=*/true, ctx.config.upload_limits);
     if (!keyframe.ok()) return ToGrpcStatus(keyframe.status());
     auto head = LocalizableHead(ctx);
@@ -88,7 +88,7 @@ grpc::Status HandleTrackSession(
     auto answer = tracker.Add(*keyframe, *snapshot.localization, snapshot.state, *ctx.store);
     if (!answer.ok()) return ToGrpcStatus(answer.status());
     v1::TrackSessionResponse response;
-    convert::ToProto(*answer, snapshot.version, response.mutable_localization());
+    api::ToProto(*answer, snapshot.version, response.mutable_localization());
     response.set_keyframes(tracker.keyframes());
     response.set_window(tracker.window_size());
     if (!stream->Write(response)) break;  // the client went away

@@ -1,6 +1,6 @@
 #include "server/handlers/map_handlers.h"
 
-#include "server/convert/session_convert.h"
+#include "api/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
 #include "server/session_id.h"
@@ -15,9 +15,9 @@ bool IsTerminal(core::SessionState state) {
 
 void ToProto(const MergeProgressEvent& e, v1::MergeProgress* out) {
   out->set_session_id(e.session_id);
-  out->set_merge_stage(convert::ToProto(e.stage));
+  out->set_merge_stage(api::ToProto(e.stage));
   out->set_fraction(e.fraction);
-  out->set_state(convert::ToProto(e.state));
+  out->set_state(api::ToProto(e.state));
   out->set_reason(e.reason);
   out->set_keyframes_done(e.keyframes_done);
   out->set_candidates(e.candidates);
@@ -44,7 +44,7 @@ void ToProto(const core::InterSessionEdge& in, v1::MapEdge* out) {
   out->set_from_vertex(in.from_vertex);
   out->set_to_session(in.to_session);
   out->set_to_vertex(in.to_vertex);
-  convert::ToProto(in.T_from_to, out->mutable_t_from_to());
+  api::ToProto(in.T_from_to, out->mutable_t_from_to());
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) out->add_information(in.information(r, c));
   }
@@ -107,7 +107,7 @@ grpc::Status HandleGetTrajectory(ServiceContext& ctx, const v1::GetTrajectoryReq
     v1::StampedPose* out = response->add_poses();
     out->set_vertex_id(v.id);
     out->set_timestamp(v.timestamp);
-    convert::ToProto(pose->second, out->mutable_pose());
+    api::ToProto(pose->second, out->mutable_pose());
   }
   for (const core::InterSessionEdge& e : head->inter_session_edges) {
     if (e.from_session == id || e.to_session == id) ToProto(e, response->add_map_edges());

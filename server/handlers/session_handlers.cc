@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
+#include "api/session_convert.h"
 #include "server/client_text.h"
-#include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
 #include "server/session_id.h"
@@ -50,12 +50,12 @@ grpc::Status HandleGetSession(ServiceContext& ctx, const v1::GetSessionRequest& 
   if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
   core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
   if (!summary.ok()) return ToGrpcStatus(summary.status());
-  convert::ToProto(WithRetriesLeft(*summary, ctx.config.automatic_retries),
+  api::ToProto(WithRetriesLeft(*summary, ctx.config.automatic_retries),
                    response->mutable_session());
   if (request.include_graph()) {
     core::StatusOr<core::SessionHeader> header = ctx.store->GetSessionHeader(id);
     if (!header.ok()) return ToGrpcStatus(header.status());
-    convert::ToProto(*header, response->mutable_header());
+    api::ToProto(*header, response->mutable_header());
   }
   return grpc::Status::OK;
 }
@@ -70,7 +70,7 @@ grpc::Status HandleListSessions(ServiceContext& ctx, const v1::ListSessionsReque
   core::StatusOr<core::SessionPage> page = ctx.store->ListSessions(page_size, request.page_token());
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const core::SessionSummary& s : page->sessions) {
-    convert::ToProto(WithRetriesLeft(s, ctx.config.automatic_retries), response->add_sessions());
+    api::ToProto(WithRetriesLeft(s, ctx.config.automatic_retries), response->add_sessions());
   }
   response->set_next_page_token(page->next_page_token);
   return grpc::Status::OK;
@@ -92,7 +92,7 @@ grpc::Status HandleDeleteSession(ServiceContext& ctx, const v1::DeleteSessionReq
                           : ctx.store->DeleteSession(id);
   }
   if (!deleted.ok()) return ToGrpcStatus(deleted);
-  convert::ToProto(*summary, response->mutable_deleted());
+  api::ToProto(*summary, response->mutable_deleted());
   spdlog::info("session {} '{}' deleted", summary->id, ClientText(summary->name));
   return grpc::Status::OK;
 }

@@ -4,15 +4,15 @@
 
 #include <unordered_set>
 
+#include "api/session_convert.h"
 #include "core/session/session_validation.h"
 #include "server/client_text.h"
-#include "server/convert/session_convert.h"
 #include "server/feature_pool.h"
 #include "server/grpc_status.h"
 #include "server/idle_watchdog.h"
-#include "server/upload_spool.h"
 #include "server/merge_queue.h"
 #include "server/session_id.h"
+#include "server/upload_spool.h"
 #include "storage/prepared_keyframe.h"
 #include "storage/session_digest.h"
 #include "storage/sqlite_store.h"
@@ -72,7 +72,7 @@ grpc::Status ReadHeader(const ServiceContext& ctx, UploadStream* stream,
   if (!request.has_header()) {
     return Invalid("the first message of an upload must be the session header");
   }
-  core::StatusOr<core::SessionHeader> header = convert::FromProto(request.header());
+  core::StatusOr<core::SessionHeader> header = api::FromProto(request.header());
   if (!header.ok()) return ToGrpcStatus(header.status());
   header->id = NormalizedSessionId(header->id);
   out->id = header->id;  // names the upload in the log should the header be refused
@@ -105,7 +105,7 @@ grpc::Status ReadKeyframes(const ServiceContext& ctx, grpc::ServerContext* rpc,
                           "upload exceeds max_upload_bytes (" +
                               std::to_string(ctx.config.max_upload_bytes) + " bytes)");
     }
-    core::StatusOr<core::Keyframe> keyframe = convert::FromProto(request.keyframe());
+    core::StatusOr<core::Keyframe> keyframe = api::FromProto(request.keyframe());
     if (!keyframe.ok()) return ToGrpcStatus(keyframe.status());
     const int64_t id = keyframe->vertex_id;
     if (!vertex_ids.count(id)) {
@@ -147,7 +147,7 @@ core::StatusOr<core::Keyframe> SpooledKeyframe(const UploadSpool& spool, int64_t
     return core::Internal("the upload's temporary file holds a damaged keyframe of vertex " +
                           std::to_string(vertex_id));
   }
-  return convert::FromProto(message);
+  return api::FromProto(message);
 }
 
 // Reads the spooled keyframes back in vertex order, a keyframe at a time: returns the
@@ -255,7 +255,7 @@ grpc::Status HandleUploadSession(ServiceContext& ctx, grpc::ServerContext* rpc,
     if (!put->already_stored) StoreFeatures(ctx, put->summary.id, &features);
     ctx.merges->Enqueue(put->summary.id);
   }
-  convert::ToProto(put->summary, response->mutable_session());
+  api::ToProto(put->summary, response->mutable_session());
   response->set_already_stored(put->already_stored);
   spdlog::info("session {} '{}' {} ({} vertices, {} keyframes, {} bytes)", put->summary.id,
                ClientText(put->summary.name), put->already_stored ? "was already stored" : "stored",

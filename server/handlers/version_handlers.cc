@@ -4,8 +4,8 @@
 
 #include <algorithm>
 
+#include "api/session_convert.h"
 #include "server/client_text.h"
-#include "server/convert/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/map_view.h"
 #include "server/merge_job.h"
@@ -117,7 +117,7 @@ grpc::Status HandleRemergeSession(ServiceContext& ctx, const v1::RemergeSessionR
   if (!status.ok()) return ToGrpcStatus(status);
   ctx.merges->Enqueue(id);
   spdlog::info("session {} '{}' queued to be merged again", id, ClientText(summary.name));
-  convert::ToProto(summary, response->mutable_session());
+  api::ToProto(summary, response->mutable_session());
   return grpc::Status::OK;
 }
 

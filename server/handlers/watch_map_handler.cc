@@ -1,6 +1,6 @@
 #include <chrono>
 
-#include "server/convert/navigation_convert.h"
+#include "api/navigation_convert.h"
 #include "server/handlers/navigation_handlers.h"
 #include "server/map_view.h"
 
@@ -13,10 +13,10 @@ constexpr std::chrono::milliseconds kPollInterval(200);
 void ToProto(const MapEvent& e, v1::MapEvent* out) {
   out->set_sequence(e.sequence);
   out->set_version(e.version);
-  out->set_event_kind(convert::ToProto(e.kind));
+  out->set_event_kind(api::ToProto(e.kind));
   out->set_session_id(e.session_id);
   for (const auto& [min, max] : e.changed_regions) {
-    *out->add_changed_regions() = convert::ToRegionProto(min, max);
+    *out->add_changed_regions() = api::ToRegionProto(min, max);
   }
 }
 

@@ -14,9 +14,9 @@
 #include <set>
 #include <thread>
 
+#include "api/session_convert.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/exomap_client.h"
-#include "server/convert/session_convert.h"
 #include "storage/sqlite_store.h"
 #include "tests/integration/daemon_process.h"
 
@@ -82,11 +82,11 @@ struct OpenUpload {
         grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
     writer = stub->UploadSession(&context, &response);
     v1::UploadSessionRequest request;
-    convert::ToProto(session.header, request.mutable_header());
+    api::ToProto(session.header, request.mutable_header());
     if (!writer->Write(request)) return false;
     for (size_t i = 0; i < keyframes; ++i) {
       request.Clear();
-      convert::ToProto(session.keyframes.at(i), request.mutable_keyframe());
+      api::ToProto(session.keyframes.at(i), request.mutable_keyframe());
       if (!writer->Write(request)) return false;
     }
     return true;

@@ -11,9 +11,9 @@
 #include <functional>
 #include <opencv2/imgcodecs.hpp>
 
+#include "api/session_convert.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/exomap_client.h"
-#include "server/convert/session_convert.h"
 #include "tests/integration/daemon_process.h"
 
 namespace exomap::testing {
@@ -24,10 +24,10 @@ using ::testing::HasSubstr;
 
 Requests ToRequests(const core::Session& session) {
   Requests requests(1);
-  convert::ToProto(session.header, requests[0].mutable_header());
+  api::ToProto(session.header, requests[0].mutable_header());
   for (const core::Keyframe& k : session.keyframes) {
     requests.emplace_back();
-    convert::ToProto(k, requests.back().mutable_keyframe());
+    api::ToProto(k, requests.back().mutable_keyframe());
   }
   return requests;
 }

@@ -2,12 +2,13 @@ exomap_add_test(server_config_test SOURCES config_test.cc LIBS exomap_server)
 exomap_add_test(server_json_log_format_test SOURCES json_log_format_test.cc
   LIBS exomap_server nlohmann_json::nlohmann_json)
 exomap_add_test(server_session_convert_test SOURCES convert/session_convert_test.cc
-  LIBS exomap_convert exomap_client)
+  LIBS exomap_api exomap_client)
 exomap_add_test(server_navigation_service_test SOURCES navigation_service_test.cc
   LIBS exomap_server exomap_client)
 exomap_add_test(server_place_labels_test SOURCES place_labels_test.cc LIBS exomap_server)
 exomap_add_test(server_navigation_convert_test SOURCES convert/navigation_convert_test.cc
-  LIBS exomap_convert)
+  LIBS exomap_api)
+exomap_add_test(api_grpc_status_test SOURCES convert/grpc_status_test.cc LIBS exomap_api)
 exomap_add_test(server_merge_queue_test SOURCES merge_queue_test.cc LIBS exomap_server)
 exomap_add_test(server_merge_retries_test SOURCES merge_retries_test.cc
   LIBS exomap_server exomap_storage exomap_sim)

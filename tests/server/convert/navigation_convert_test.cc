@@ -1,10 +1,10 @@
-#include "server/convert/navigation_convert.h"
+#include "api/navigation_convert.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace exomap::convert {
+namespace exomap::api {
 namespace {
 
 using core::terrain::ElevationMap;
@@ -69,4 +69,4 @@ TEST(NavigationConvertTest, MismatchedLayersAreRejected) {
 }
 
 }  // namespace
-}  // namespace exomap::convert
+}  // namespace exomap::api

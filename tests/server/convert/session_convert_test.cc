@@ -1,11 +1,11 @@
-#include "server/convert/session_convert.h"
+#include "api/session_convert.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "client/bundle/synthetic_bundle.h"
 
-namespace exomap::convert {
+namespace exomap::api {
 namespace {
 
 using ::testing::HasSubstr;
@@ -60,4 +60,4 @@ TEST(SessionConvertTest, UnrepresentableMessagesAreRefused) {
 }
 
 }  // namespace
-}  // namespace exomap::convert
+}  // namespace exomap::api
