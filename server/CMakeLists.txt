@@ -26,6 +26,7 @@ add_library(exomap_server STATIC
   handlers/map_export_handlers.cc
   client_text.cc
   json_log_format.cc
+  parse_error_interceptor.cc
   session_id.cc
   store_lock.cc
   auth/roles.cc

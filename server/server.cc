@@ -20,6 +20,7 @@
 #include "server/background_priority.h"
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
+#include "server/parse_error_interceptor.h"
 #include "server/services.h"
 
 namespace exomap::server {
@@ -270,6 +271,9 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(static_cast<int>(config.max_message_bytes));
   builder.SetMaxSendMessageSize(static_cast<int>(config.max_message_bytes));
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(ParseErrorInterceptors());
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   builder.RegisterService(server->session_service_.get());
   builder.RegisterService(server->admin_service_.get());
   builder.RegisterService(server->map_service_.get());

@@ -532,6 +532,32 @@ class SecurityTest(unittest.TestCase):
         finally:
             daemon.stop()
 
+    def test_a_unary_request_that_does_not_parse_is_invalid_argument_naming_its_type(self):
+        """Bytes that are not the method's request message: gRPC alone answers INTERNAL with
+        no text; exomapd answers INVALID_ARGUMENT and names the message it expected, for
+        every unary RPC, and keeps serving."""
+        directory = os.path.join(self.tmp, "unparsable-unary")
+        os.makedirs(directory)
+        daemon = Daemon(directory, "")
+        unary = [m for m in self.methods if not m.client_streaming and not m.server_streaming
+                 and m.path.startswith("/exomap.")]
+        self.assertGreater(len(unary), 5)
+        try:
+            with grpc.insecure_channel(daemon.address) as channel:
+                for method in unary:
+                    send = channel.unary_unary(method.path, request_serializer=None,
+                                               response_deserializer=None)
+                    with self.assertRaises(grpc.RpcError, msg=method.path) as raised:
+                        send(b"\xff\xff\xff\xff", timeout=10)
+                    self.assertEqual(raised.exception.code(), grpc.StatusCode.INVALID_ARGUMENT,
+                                     method.path)
+                    self.assertIn("could not be read as a " + method.request.DESCRIPTOR.full_name,
+                                  raised.exception.details(), method.path)
+                listing = self.by_path["/exomap.v1.AdminService/ListSessions"]
+                self.assertEqual(call(channel, listing), grpc.StatusCode.OK, "still serving")
+        finally:
+            daemon.stop()
+
     def test_client_certificates_are_required_and_cn_entries_give_roles(self):
         directory = os.path.join(self.tmp, "mtls")
         os.makedirs(directory)
