@@ -500,7 +500,7 @@ compare_change_reports() {
   echo
   echo "== change reports per version: default vs full_replay"
   local dir v kind line
-  for dir in "$WORK"/run-default/changes/v*; do
+  for dir in $(printf '%s\n' "$WORK"/run-default/changes/v* | sort -V); do
     [ -d "$dir" ] || continue
     v=${dir##*/v}
     for kind in added removed; do
