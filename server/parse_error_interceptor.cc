@@ -36,8 +36,8 @@ class ParseErrorInterceptor final : public grpc::experimental::Interceptor {
         unparsable_ && methods->GetSendStatus().error_code() == grpc::StatusCode::INTERNAL) {
       methods->ModifySendStatus(grpc::Status(
           grpc::StatusCode::INVALID_ARGUMENT,
-          "the request could not be read as a " + RequestTypeOf(method_path_) +
-              " message (wrong method, or bytes that are not that protobuf message)"));
+          "the request could not be read as the message " + RequestTypeOf(method_path_) +
+              " (wrong method, or bytes that are not that protobuf message)"));
     }
     methods->Proceed();
   }

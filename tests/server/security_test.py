@@ -551,7 +551,7 @@ class SecurityTest(unittest.TestCase):
                         send(b"\xff\xff\xff\xff", timeout=10)
                     self.assertEqual(raised.exception.code(), grpc.StatusCode.INVALID_ARGUMENT,
                                      method.path)
-                    self.assertIn("could not be read as a " + method.request.DESCRIPTOR.full_name,
+                    self.assertIn("could not be read as the message " + method.request.DESCRIPTOR.full_name,
                                   raised.exception.details(), method.path)
                 listing = self.by_path["/exomap.v1.AdminService/ListSessions"]
                 self.assertEqual(call(channel, listing), grpc.StatusCode.OK, "still serving")
