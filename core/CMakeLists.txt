@@ -1,5 +1,6 @@
 # exomap_core: the algorithms on plain data. Never gRPC, protobuf or SQLite.
 add_library(exomap_core STATIC
+  common/blob_header.cc
   common/file_bytes.cc
   common/host_port.cc
   common/parallel.cc

@@ -3,6 +3,7 @@
 #include <string_view>
 
 #include "core/change/change_detection.h"
+#include "core/common/blob_header.h"
 #include "core/pipeline/layer_parts.h"
 #include "core/pipeline/map_layers.h"
 #include "core/recognition/byte_io.h"
@@ -14,7 +15,10 @@ namespace {
 using recognition::ByteReader;
 using recognition::ByteWriter;
 
-// The digest, the count, then each id's length and bytes; a CRC-32 trailer.
+// Version 2: a blob header ("EXSS"), then the digest, the count and each id's length and
+// bytes. Version 1 (earlier releases, no magic): the same body and a CRC-32 trailer.
+constexpr BlobFormat kSettledSessionsFormat{"settled sessions blob", "EXSS", 2};
+
 std::string SerializeSettledSessions(const SettledSessions& settled) {
   std::string bytes;
   ByteWriter out(&bytes);
@@ -24,14 +28,17 @@ std::string SerializeSettledSessions(const SettledSessions& settled) {
     out.Put(static_cast<uint32_t>(id.size()));
     out.PutBytes(id.data(), id.size());
   }
-  out.Put(recognition::Crc32(bytes));
-  return bytes;
+  return WrapBlob(kSettledSessionsFormat, bytes);
 }
 
 StatusOr<SettledSessions> DeserializeSettledSessions(std::string_view bytes) {
   std::string_view payload;
-  if (!recognition::CheckCrcTrailer(bytes, &payload)) {
-    return DataLoss("the settled sessions blob fails its CRC check");
+  if (bytes.substr(0, 4) == kSettledSessionsFormat.magic) {
+    StatusOr<std::string_view> unwrapped = UnwrapBlob(kSettledSessionsFormat, bytes);
+    if (!unwrapped.ok()) return unwrapped.status();
+    payload = *unwrapped;
+  } else if (!recognition::CheckCrcTrailer(bytes, &payload)) {
+    return DataLoss("the settled sessions blob fails its CRC check (version 1)");
   }
   ByteReader in(payload);
   SettledSessions settled;

@@ -2,6 +2,7 @@
 
 #include <vector>
 
+#include "core/common/blob_header.h"
 #include "core/recognition/byte_io.h"
 #include "core/store/cloud_blob.h"
 
@@ -11,8 +12,10 @@ namespace {
 using recognition::ByteReader;
 using recognition::ByteWriter;
 
-constexpr char kMagic[4] = {'E', 'X', 'S', 'M'};
-constexpr uint32_t kFormat = 1;
+// Format 2: a blob header, then the body. Format 1 (earlier releases): "EXSM", format 1, the
+// same body and a CRC-32 trailer over all of it; still read.
+constexpr BlobFormat kSubmapBlob{"submap", "EXSM", 2};
+constexpr uint32_t kTrailerFormat = 1;
 
 void PutPose(ByteWriter& out, const Pose& pose) {
   for (int i = 0; i < 3; ++i) out.Put(pose.translation[i]);
@@ -65,8 +68,6 @@ StatusOr<SessionSubmap> BuildSessionSubmap(SessionStore& store, const std::strin
 std::string SerializeSubmap(const SessionSubmap& submap) {
   std::string bytes;
   ByteWriter out(&bytes);
-  out.PutBytes(kMagic, sizeof(kMagic));
-  out.Put(kFormat);
   out.Put(static_cast<uint64_t>(submap.poses.size()));
   for (const auto& [vertex_id, pose] : submap.poses) {
     out.Put(vertex_id);
@@ -75,23 +76,24 @@ std::string SerializeSubmap(const SessionSubmap& submap) {
   const std::string tree = submap.tree ? change::SerializeOctree(*submap.tree) : std::string();
   out.Put(static_cast<uint64_t>(tree.size()));
   out.PutBytes(tree.data(), tree.size());
-  out.Put(recognition::Crc32(bytes));
-  return bytes;
+  return WrapBlob(kSubmapBlob, bytes);
 }
 
 StatusOr<SessionSubmap> DeserializeSubmap(std::string_view bytes) {
-  std::string_view payload;
-  if (!recognition::CheckCrcTrailer(bytes, &payload)) {
-    return DataLoss("submap bytes fail their CRC check");
+  std::string_view body;
+  if (BlobVersion(kSubmapBlob, bytes) == kTrailerFormat) {
+    if (!recognition::CheckCrcTrailer(bytes, &body) || body.size() < 8) {
+      return DataLoss("submap: CRC mismatch (format 1)");
+    }
+    body = body.substr(8);
+  } else {
+    StatusOr<std::string_view> payload = UnwrapBlob(kSubmapBlob, bytes);
+    if (!payload.ok()) return payload.status();
+    body = *payload;
   }
-  ByteReader in(payload);
-  char magic[4];
-  uint32_t format = 0;
+  ByteReader in(body);
   uint64_t count = 0;
-  if (!in.GetBytes(magic, 4) || std::string_view(magic, 4) != std::string_view(kMagic, 4) ||
-      !in.Get(&format) || format != kFormat || !in.Get(&count)) {
-    return DataLoss("bytes are not an exomap submap (format 1)");
-  }
+  if (!in.Get(&count)) return DataLoss("submap: pose count is cut short");
   if (count > in.remaining() / (sizeof(int64_t) + 7 * sizeof(double))) {
     return DataLoss("submap names more poses than it holds");
   }

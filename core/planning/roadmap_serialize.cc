@@ -1,8 +1,11 @@
-// Roadmap::Serialize / Deserialize: "EXRM", format 1, the grid geometry and footprint it
-// was built for, milestones (x, y, yaw as float64), edges (uint32 pairs); little-endian.
+// Roadmap::Serialize / Deserialize: a blob header ("EXRM", format 2, CRC-32) and the grid
+// geometry and footprint the roadmap was built for, milestones (x, y, yaw as float64), edges
+// (uint32 pairs); little-endian. Format 1 (earlier releases) had the same body after "EXRM"
+// and the format number, with no size and no CRC; it is still read.
 
 #include <cstring>
 
+#include "core/common/blob_header.h"
 #include "core/common/stopwatch.h"
 #include "core/planning/prm_builder.h"
 #include "core/planning/roadmap.h"
@@ -10,8 +13,8 @@
 namespace exomap::core::planning {
 namespace {
 
-constexpr char kMagic[4] = {'E', 'X', 'R', 'M'};
-constexpr uint32_t kFormat = 1;
+constexpr BlobFormat kRoadmapBlob{"roadmap", "EXRM", 2};
+constexpr uint32_t kHeaderlessFormat = 1;  // magic and format number, then the body
 
 template <typename T>
 void Put(std::string& out, T value) {
@@ -38,8 +41,7 @@ class Reader {
 }  // namespace
 
 std::string Roadmap::Serialize() const {
-  std::string out(kMagic, 4);
-  Put(out, kFormat);
+  std::string out;
   const terrain::GridGeometry& g = grid_.grid;
   Put(out, g.origin.x());
   Put(out, g.origin.y());
@@ -60,7 +62,7 @@ std::string Roadmap::Serialize() const {
     Put(out, static_cast<uint32_t>(u));
     Put(out, static_cast<uint32_t>(v));
   }
-  return out;
+  return WrapBlob(kRoadmapBlob, out);
 }
 
 StatusOr<std::unique_ptr<Roadmap>> Roadmap::Deserialize(std::string_view bytes,
@@ -68,16 +70,19 @@ StatusOr<std::unique_ptr<Roadmap>> Roadmap::Deserialize(std::string_view bytes,
                                                         const terrain::ElevationMap* elevation,
                                                         const PlannerOptions& options) {
   const Stopwatch watch;
-  if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 4) != 0) {
-    return DataLoss("not a serialised roadmap (bad magic)");
+  std::string_view body;
+  if (BlobVersion(kRoadmapBlob, bytes) == kHeaderlessFormat) {
+    body = bytes.substr(8);
+  } else {
+    StatusOr<std::string_view> payload = UnwrapBlob(kRoadmapBlob, bytes);
+    if (!payload.ok()) return payload.status();
+    body = *payload;
   }
-  Reader in(bytes.substr(4));
-  uint32_t format = 0;
+  Reader in(body);
   terrain::GridGeometry g;
   int32_t width = 0, height = 0;
   double footprint_x = 0, footprint_y = 0;
   uint64_t count = 0;
-  if (!in.Get(&format) || format != kFormat) return DataLoss("unknown roadmap format");
   if (!in.Get(&g.origin.x()) || !in.Get(&g.origin.y()) || !in.Get(&g.resolution) ||
       !in.Get(&width) || !in.Get(&height) || !in.Get(&footprint_x) || !in.Get(&footprint_y) ||
       !in.Get(&count)) {

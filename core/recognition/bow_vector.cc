@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/common/blob_header.h"
 #include "core/recognition/byte_io.h"
 
 namespace exomap::core::recognition {
 namespace {
 
-constexpr char kBowMagic[4] = {'E', 'X', 'B', 'W'};
-constexpr uint32_t kBowVersion = 1;
+// Version 2: a blob header, then the entry count and (word, weight) pairs. Version 1 (earlier
+// releases): "EXBW", version 1, the same body and a CRC-32 trailer over all of it; still read.
+constexpr BlobFormat kBowBlob{"BoW vector blob", "EXBW", 2};
+constexpr uint32_t kTrailerVersion = 1;
 
 double SumOfWeights(const BowVector& v) {
   double s = 0;
@@ -50,33 +53,28 @@ double L1Score(const BowVector& a, const BowVector& b) {
 
 std::string SerializeBowVector(const BowVector& v) {
   std::string out;
-  out.reserve(12 + v.size() * sizeof(BowEntry) + 4);
+  out.reserve(4 + v.size() * sizeof(BowEntry));
   ByteWriter w(&out);
-  w.PutBytes(kBowMagic, sizeof(kBowMagic));
-  w.Put(kBowVersion);
   w.Put(static_cast<uint32_t>(v.size()));
   for (const BowEntry& e : v) {
     w.Put(e.word);
     w.Put(e.weight);
   }
-  AppendCrcTrailer(&out);
-  return out;
+  return WrapBlob(kBowBlob, out);
 }
 
 StatusOr<BowVector> DeserializeBowVector(std::string_view blob) {
-  std::string_view payload;
-  if (!CheckCrcTrailer(blob, &payload)) {
-    return DataLoss("BoW vector blob is truncated or its checksum does not match");
+  std::string_view body;
+  if (BlobVersion(kBowBlob, blob) == kTrailerVersion) {
+    if (!CheckCrcTrailer(blob, &body)) return DataLoss("BoW vector blob: CRC mismatch (version 1)");
+    body = body.substr(8);
+  } else {
+    StatusOr<std::string_view> payload = UnwrapBlob(kBowBlob, blob);
+    if (!payload.ok()) return payload.status();
+    body = *payload;
   }
-  ByteReader r(payload);
-  char magic[4];
-  uint32_t version = 0, n = 0;
-  if (!r.GetBytes(magic, 4) || std::memcmp(magic, kBowMagic, 4) != 0) {
-    return DataLoss("not a BoW vector blob (bad magic)");
-  }
-  if (!r.Get(&version) || version != kBowVersion) {
-    return DataLoss("BoW vector blob has unsupported version " + std::to_string(version));
-  }
+  ByteReader r(body);
+  uint32_t n = 0;
   if (!r.Get(&n) || r.remaining() != static_cast<size_t>(n) * 8) {
     return DataLoss("BoW vector blob has an inconsistent size");
   }

@@ -27,10 +27,11 @@ void NormalizeL1(BowVector* v);
 // 0 when no word is shared or either vector is empty.
 double L1Score(const BowVector& a, const BowVector& b);
 
-// Serialises a BoW vector to a versioned blob with a CRC-32 trailer.
+// Serialises a BoW vector to a blob behind the common blob header (magic, version, CRC-32).
 std::string SerializeBowVector(const BowVector& v);
 
-// Parses a blob of SerializeBowVector; DataLoss when corrupt or not sorted/unique.
+// Parses a blob of SerializeBowVector (or an earlier release's version 1); DataLoss when
+// corrupt or not sorted/unique.
 StatusOr<BowVector> DeserializeBowVector(std::string_view blob);
 
 }  // namespace exomap::core::recognition

@@ -53,10 +53,8 @@ class ByteReader {
   size_t pos_ = 0;
 };
 
-// CRC-32 (zlib polynomial) of a byte range.
-uint32_t Crc32(std::string_view bytes);
-
-// Splits a blob into payload and its 4-byte CRC trailer; false when they disagree.
+// Splits a blob into payload and its 4-byte CRC-32 trailer (core::Crc32); false when they
+// disagree. The layout of the recognition blobs before they had a core/common blob header.
 bool CheckCrcTrailer(std::string_view blob, std::string_view* payload);
 
 // Appends the CRC-32 of everything in *blob to it.

@@ -5,14 +5,19 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/common/blob_header.h"
 #include "core/recognition/binary_descriptor.h"
 #include "core/recognition/byte_io.h"
 
 namespace exomap::core::recognition {
 namespace {
 
-constexpr char kOrbMagic[4] = {'E', 'X', 'O', 'F'};
-constexpr uint16_t kOrbVersion = 1;
+// Version 2: a blob header, then the descriptor length (uint16), the keypoint count, the
+// keypoints and the descriptors. Version 1 (earlier releases): "EXOF", version 1 as a uint16,
+// the same body and a CRC-32 trailer over all of it; still read.
+constexpr BlobFormat kOrbBlob{"ORB feature blob", "EXOF", 2};
+constexpr uint16_t kTrailerVersion = 1;
+constexpr size_t kTrailerHeaderBytes = 6;  // magic and uint16 version before a version-1 body
 constexpr uint32_t kMaxSerializedKeypoints = 1u << 20;
 
 // One keypoint as stored: position, scale, orientation, response, pyramid level.
@@ -89,10 +94,8 @@ std::string SerializeOrbFeatures(const OrbFeatures& features) {
   const uint32_t n = usable ? static_cast<uint32_t>(std::min<size_t>(features.keypoints.size(),
                                                                      static_cast<size_t>(d.rows)))
                             : 0;
-  out.reserve(16 + n * (sizeof(StoredKeypoint) + kDescriptorBytes));
+  out.reserve(6 + n * (sizeof(StoredKeypoint) + kDescriptorBytes));
   ByteWriter w(&out);
-  w.PutBytes(kOrbMagic, sizeof(kOrbMagic));
-  w.Put(kOrbVersion);
   w.Put(static_cast<uint16_t>(kDescriptorBytes));
   w.Put(n);
   for (uint32_t i = 0; i < n; ++i) {
@@ -102,25 +105,32 @@ std::string SerializeOrbFeatures(const OrbFeatures& features) {
   for (uint32_t i = 0; i < n; ++i) {
     w.PutBytes(d.ptr<uint8_t>(static_cast<int>(i)), kDescriptorBytes);
   }
-  AppendCrcTrailer(&out);
-  return out;
+  return WrapBlob(kOrbBlob, out);
 }
 
-StatusOr<OrbFeatures> DeserializeOrbFeatures(std::string_view blob) {
+namespace {
+
+// The body of a version-1 or version-2 ORB blob, checked against its CRC.
+StatusOr<std::string_view> OrbBody(std::string_view blob) {
+  uint16_t old_version = 0;
+  if (blob.size() >= kTrailerHeaderBytes && blob.substr(0, 4) == kOrbBlob.magic &&
+      BlobVersion(kOrbBlob, blob) != kOrbBlob.version) {
+    std::memcpy(&old_version, blob.data() + 4, sizeof(old_version));
+  }
+  if (old_version != kTrailerVersion) return UnwrapBlob(kOrbBlob, blob);
   std::string_view payload;
-  if (!CheckCrcTrailer(blob, &payload)) {
-    return DataLoss("ORB feature blob is truncated or its checksum does not match");
-  }
-  ByteReader r(payload);
-  char magic[4];
-  uint16_t version = 0, bytes = 0;
+  if (!CheckCrcTrailer(blob, &payload)) return DataLoss("ORB feature blob: CRC mismatch (version 1)");
+  return payload.substr(kTrailerHeaderBytes);
+}
+
+}  // namespace
+
+StatusOr<OrbFeatures> DeserializeOrbFeatures(std::string_view blob) {
+  StatusOr<std::string_view> body = OrbBody(blob);
+  if (!body.ok()) return body.status();
+  ByteReader r(*body);
+  uint16_t bytes = 0;
   uint32_t n = 0;
-  if (!r.GetBytes(magic, 4) || std::memcmp(magic, kOrbMagic, 4) != 0) {
-    return DataLoss("not an ORB feature blob (bad magic)");
-  }
-  if (!r.Get(&version) || version != kOrbVersion) {
-    return DataLoss("ORB feature blob has unsupported version " + std::to_string(version));
-  }
   if (!r.Get(&bytes) || bytes != kDescriptorBytes || !r.Get(&n) || n > kMaxSerializedKeypoints ||
       r.remaining() != static_cast<size_t>(n) * (sizeof(StoredKeypoint) + kDescriptorBytes)) {
     return DataLoss("ORB feature blob has an inconsistent size");

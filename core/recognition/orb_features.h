@@ -37,11 +37,12 @@ StatusOr<OrbFeatures> ExtractOrb(const cv::Mat& image, const OrbOptions& options
 StatusOr<OrbFeatures> ExtractOrbFromEncoded(std::string_view encoded,
                                             const OrbOptions& options = {});
 
-// Serialises features to a versioned little-endian blob with a CRC-32 trailer. Only the
+// Serialises features to a little-endian blob behind the common blob header. Only the
 // keypoints that have a 32-byte CV_8U descriptor row are kept (all, for ExtractOrb's output).
 std::string SerializeOrbFeatures(const OrbFeatures& features);
 
-// Parses a blob written by SerializeOrbFeatures; DataLoss on corruption.
+// Parses a blob written by SerializeOrbFeatures (or an earlier release's version 1);
+// DataLoss on corruption.
 StatusOr<OrbFeatures> DeserializeOrbFeatures(std::string_view blob);
 
 }  // namespace exomap::core::recognition

@@ -5,13 +5,18 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/common/blob_header.h"
+
 namespace exomap::core::registration {
 namespace {
 
-constexpr char kMagic[4] = {'E', 'X', 'S', 'F'};
-constexpr uint32_t kVersion = 1;
+// Version 2: a blob header, then the body. Version 1 (earlier releases): "EXSF", version 1,
+// then the same body, without size or CRC; still read.
+constexpr BlobFormat kFeatureBlob{"SIFT feature blob", "EXSF", 2};
+constexpr uint32_t kHeaderlessVersion = 1;
+constexpr size_t kHeaderlessBytes = 8;  // magic and version before a version-1 body
 constexpr int kDescriptorLength = 128;
-constexpr size_t kHeaderBytes = 24;
+constexpr size_t kBodyHeaderBytes = 16;  // width, height, count, descriptor length
 constexpr size_t kKeypointBytes = 24 + kDescriptorLength;
 
 void PutU32(uint32_t v, std::string* out) {
@@ -97,9 +102,7 @@ StatusOr<ImageFeatures> ExtractSift(const cv::Mat& image, const SiftOptions& opt
 
 std::string SerializeFeatures(const ImageFeatures& features) {
   std::string out;
-  out.reserve(kHeaderBytes + features.size() * kKeypointBytes);
-  out.append(kMagic, 4);
-  PutU32(kVersion, &out);
+  out.reserve(kBodyHeaderBytes + features.size() * kKeypointBytes);
   PutU32(static_cast<uint32_t>(features.image_width), &out);
   PutU32(static_cast<uint32_t>(features.image_height), &out);
   PutU32(static_cast<uint32_t>(features.size()), &out);
@@ -117,31 +120,34 @@ std::string SerializeFeatures(const ImageFeatures& features) {
       out.push_back(static_cast<char>(cv::saturate_cast<uchar>(d[j])));
     }
   }
-  return out;
+  return WrapBlob(kFeatureBlob, out);
 }
 
 StatusOr<ImageFeatures> DeserializeFeatures(const std::string& bytes) {
-  if (bytes.size() < kHeaderBytes || std::memcmp(bytes.data(), kMagic, 4) != 0) {
-    return DataLoss("feature blob: not a SIFT feature blob (bad magic or too short)");
+  std::string_view body;
+  if (BlobVersion(kFeatureBlob, bytes) == kHeaderlessVersion) {
+    body = std::string_view(bytes).substr(kHeaderlessBytes);
+  } else {
+    StatusOr<std::string_view> payload = UnwrapBlob(kFeatureBlob, bytes);
+    if (!payload.ok()) return payload.status();
+    body = *payload;
   }
-  const char* p = bytes.data();
-  if (GetU32(p + 4) != kVersion) {
-    return DataLoss("feature blob: unsupported version " + std::to_string(GetU32(p + 4)));
+  if (body.size() < kBodyHeaderBytes) return DataLoss("SIFT feature blob: truncated header");
+  const char* p = body.data();
+  if (GetU32(p + 12) != kDescriptorLength) {
+    return DataLoss("SIFT feature blob: descriptor length is not 128");
   }
-  if (GetU32(p + 20) != kDescriptorLength) {
-    return DataLoss("feature blob: descriptor length is not 128");
-  }
-  const size_t count = GetU32(p + 16);
-  if (bytes.size() != kHeaderBytes + count * kKeypointBytes) {
-    return DataLoss("feature blob: size " + std::to_string(bytes.size()) + " does not match " +
-                    std::to_string(count) + " keypoints (truncated?)");
+  const size_t count = GetU32(p + 8);
+  if (body.size() != kBodyHeaderBytes + count * kKeypointBytes) {
+    return DataLoss("SIFT feature blob: size " + std::to_string(body.size()) +
+                    " does not match " + std::to_string(count) + " keypoints (truncated?)");
   }
   ImageFeatures features;
-  features.image_width = static_cast<int>(GetU32(p + 8));
-  features.image_height = static_cast<int>(GetU32(p + 12));
+  features.image_width = static_cast<int>(GetU32(p));
+  features.image_height = static_cast<int>(GetU32(p + 4));
   features.keypoints.resize(count);
   features.descriptors = cv::Mat(static_cast<int>(count), kDescriptorLength, CV_32F);
-  p += kHeaderBytes;
+  p += kBodyHeaderBytes;
   for (size_t i = 0; i < count; ++i, p += kKeypointBytes) {
     cv::KeyPoint& k = features.keypoints[i];
     k.pt = {GetF32(p), GetF32(p + 4)};

@@ -43,12 +43,14 @@ struct ImageFeatures {
 // non-8-bit image, never throws.
 StatusOr<ImageFeatures> ExtractSift(const cv::Mat& image, const SiftOptions& options = {});
 
-// Encodes features as compact little-endian bytes: a 24-byte header, then per keypoint
-// 24 bytes of geometry and the 128-value descriptor as uint8 (lossless for SIFT, whose
-// descriptor values are integers in 0..255).
+// Encodes features as compact little-endian bytes: the common blob header (core/common/
+// blob_header.h: "EXSF", version 2, size, CRC-32), image size, keypoint count and descriptor
+// length (16 bytes), then per keypoint 24 bytes of geometry and the 128-value descriptor as
+// uint8 (lossless for SIFT, whose descriptor values are integers in 0..255).
 std::string SerializeFeatures(const ImageFeatures& features);
 
-// Decodes bytes written by SerializeFeatures; DataLoss on truncated or foreign bytes.
+// Decodes bytes written by SerializeFeatures (or an earlier release's version 1); DataLoss on
+// truncated, corrupt or foreign bytes.
 StatusOr<ImageFeatures> DeserializeFeatures(const std::string& bytes);
 
 }  // namespace exomap::core::registration

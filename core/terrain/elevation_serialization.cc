@@ -1,8 +1,8 @@
 #include "core/terrain/elevation_serialization.h"
 
 #include <cmath>
-#include <cstring>
 
+#include "core/common/blob_header.h"
 #include "core/recognition/byte_io.h"
 
 namespace exomap::core::terrain {
@@ -11,8 +11,10 @@ namespace {
 using recognition::ByteReader;
 using recognition::ByteWriter;
 
-constexpr char kMagic[4] = {'E', 'X', 'E', 'L'};
-constexpr uint32_t kVersion = 1;
+// Version 2: a blob header, then the body. Version 1 (earlier releases): "EXEL", version 1,
+// the same body and a CRC-32 trailer over all of it; still read.
+constexpr BlobFormat kElevationBlob{"elevation map", "EXEL", 2};
+constexpr uint32_t kTrailerVersion = 1;
 constexpr int64_t kMaxCells = int64_t{1} << 31;
 
 // Appends a layer as runs of (unknown count, known count, known values).
@@ -50,8 +52,6 @@ bool GetLayer(ByteReader& in, int64_t cells, std::vector<float>* layer) {
 std::string SerializeElevationMap(const ElevationMap& map) {
   std::string bytes;
   ByteWriter out(&bytes);
-  out.PutBytes(kMagic, sizeof(kMagic));
-  out.Put(kVersion);
   out.Put(map.grid.origin.x());
   out.Put(map.grid.origin.y());
   out.Put(map.grid.resolution);
@@ -59,23 +59,26 @@ std::string SerializeElevationMap(const ElevationMap& map) {
   out.Put(static_cast<int32_t>(map.grid.height));
   PutLayer(map.elevation, out);
   PutLayer(map.traversability, out);
-  recognition::AppendCrcTrailer(&bytes);
-  return bytes;
+  return WrapBlob(kElevationBlob, bytes);
 }
 
-core::StatusOr<ElevationMap> DeserializeElevationMap(std::string_view bytes) {
-  char magic[4];
-  if (bytes.size() < 8 || (std::memcpy(magic, bytes.data(), 4), std::memcmp(magic, kMagic, 4) != 0))
-    return core::InvalidArgument("not an elevation map (magic \"EXEL\" missing)");
-  uint32_t version = 0;
-  std::memcpy(&version, bytes.data() + 4, sizeof(version));
-  if (version != kVersion)
-    return core::InvalidArgument("elevation map version " + std::to_string(version) +
-                                 " is not supported (expected 1)");
+namespace {
+
+// The body of a version-1 or version-2 blob, checked against its CRC.
+core::StatusOr<std::string_view> ElevationBody(std::string_view bytes) {
+  if (BlobVersion(kElevationBlob, bytes) != kTrailerVersion) return UnwrapBlob(kElevationBlob, bytes);
   std::string_view payload;
-  if (!recognition::CheckCrcTrailer(bytes, &payload))
-    return core::DataLoss("elevation map is corrupt (checksum mismatch)");
-  ByteReader in(payload.substr(8));
+  if (!recognition::CheckCrcTrailer(bytes, &payload) || payload.size() < 8)
+    return core::DataLoss("elevation map: CRC mismatch (version 1)");
+  return payload.substr(8);
+}
+
+}  // namespace
+
+core::StatusOr<ElevationMap> DeserializeElevationMap(std::string_view bytes) {
+  core::StatusOr<std::string_view> body = ElevationBody(bytes);
+  if (!body.ok()) return body.status();
+  ByteReader in(*body);
   ElevationMap map;
   int32_t width = 0, height = 0;
   if (!in.Get(&map.grid.origin.x()) || !in.Get(&map.grid.origin.y()) ||

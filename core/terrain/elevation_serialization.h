@@ -1,8 +1,9 @@
 #pragma once
 // Compact binary form of an ElevationMap, stored once per map version.
-// Layout (little-endian): "EXEL", uint32 version (1), float64 origin x, y, resolution,
-// int32 width, height, then per layer (elevation, traversability) runs of
-// (uint32 unknown count, uint32 known count, known count x float32), then a CRC-32.
+// Layout (little-endian): the blob header (core/common/blob_header.h: "EXEL", version 2,
+// size, CRC-32), then float64 origin x, y, resolution, int32 width, height, then per layer
+// (elevation, traversability) runs of (uint32 unknown count, uint32 known count, known count x
+// float32). Version 1 (earlier releases) is still read.
 
 #include <string>
 #include <string_view>
@@ -15,8 +16,8 @@ namespace exomap::core::terrain {
 // Returns the bytes of `map` (unknown cells cost nothing beyond their run lengths).
 std::string SerializeElevationMap(const ElevationMap& map);
 
-// Parses SerializeElevationMap's bytes; kDataLoss when they are truncated or corrupt,
-// kInvalidArgument when the magic or version is not ours.
+// Parses SerializeElevationMap's bytes, or version 1's; kDataLoss when they are truncated,
+// corrupt, or their magic or version is not ours.
 core::StatusOr<ElevationMap> DeserializeElevationMap(std::string_view bytes);
 
 }  // namespace exomap::core::terrain

@@ -181,6 +181,36 @@ TEST(RoadmapTest, SerialisationRoundTripAnswersTheSame) {
             StatusCode::kInvalidArgument);
 }
 
+// The format-1 bytes earlier releases stored: "EXRM", format 1, then the same body that
+// format 2 puts behind its 20-byte blob header (size and CRC-32), with no size and no CRC.
+std::string FormatOneBytes(const std::string& format_two) {
+  const uint32_t one = 1;
+  return "EXRM" + std::string(reinterpret_cast<const char*>(&one), 4) + format_two.substr(20);
+}
+
+TEST(RoadmapTest, RoadmapStoredByAnEarlierReleaseLoadsAndAnswersTheSame) {
+  auto roadmap = BuildOrDie(MakeWalledRoom({{4.0, 0.8}}));
+  const std::string bytes = roadmap->Serialize();
+  ASSERT_EQ(bytes.substr(0, 8), std::string("EXRM\x02\0\0\0", 8));
+  auto old = Roadmap::Deserialize(FormatOneBytes(bytes), MakeWalledRoom({{4.0, 0.8}}), nullptr,
+                                  SmallOptions());
+  ASSERT_TRUE(old.ok()) << old.status().ToString();
+  EXPECT_EQ((*old)->Serialize(), bytes);  // saved again, it is format 2
+  const PlannedPath a = roadmap->Plan({1.0, 1.0}, {9.0, 1.0}, FarDeadline());
+  const PlannedPath b = (*old)->Plan({1.0, 1.0}, {9.0, 1.0}, FarDeadline());
+  EXPECT_DOUBLE_EQ(a.length, b.length);
+}
+
+TEST(RoadmapTest, AFlippedByteInAStoredRoadmapIsDataLoss) {
+  auto roadmap = BuildOrDie(MakeWalledRoom({{4.0, 0.8}}));
+  std::string bytes = roadmap->Serialize();
+  bytes[bytes.size() / 2] ^= 0x10;  // a milestone coordinate: still parses, but the CRC differs
+  auto loaded = Roadmap::Deserialize(bytes, MakeWalledRoom({{4.0, 0.8}}), nullptr, SmallOptions());
+  EXPECT_EQ(loaded.status().code(), StatusCode::kDataLoss);
+  EXPECT_NE(loaded.status().message().find("roadmap: CRC mismatch"), std::string::npos)
+      << loaded.status().message();
+}
+
 TEST(RoadmapTest, AMapWithNoRoomForTheBodyIsRefused) {
   auto roadmap = Roadmap::Build(MakeFloor(3, 3, [](double, double y) { return std::abs(y - 1.5) < 0.2; }),
                                 nullptr, SmallOptions());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include "core/common/blob_header.h"
+
 namespace exomap::core::recognition {
 namespace {
 
@@ -51,6 +53,38 @@ TEST(BowVectorTest, BlobRoundTripsAndDetectsCorruption) {
   bad[14] ^= 4;
   EXPECT_EQ(DeserializeBowVector(bad).status().code(), StatusCode::kDataLoss);
   EXPECT_EQ(DeserializeBowVector(blob.substr(0, 10)).status().code(), StatusCode::kDataLoss);
+  std::string flipped_weight = blob;
+  flipped_weight[blob.size() - 1] ^= 0x01;
+  const Status status = DeserializeBowVector(flipped_weight).status();
+  EXPECT_EQ(status.code(), StatusCode::kDataLoss);
+  EXPECT_NE(status.message().find("BoW vector blob: CRC mismatch"), std::string::npos)
+      << status.message();
+}
+
+// The version-1 bytes earlier releases stored: "EXBW", version 1, the count, (word, weight)
+// pairs, then a CRC-32 of all of that.
+std::string VersionOneBlob(const BowVector& v) {
+  std::string out = "EXBW";
+  auto put = [&out](const auto& x) { out.append(reinterpret_cast<const char*>(&x), sizeof(x)); };
+  put(uint32_t{1});
+  put(static_cast<uint32_t>(v.size()));
+  for (const BowEntry& e : v) {
+    put(e.word);
+    put(e.weight);
+  }
+  put(Crc32(out));
+  return out;
+}
+
+TEST(BowVectorTest, BlobStoredByAnEarlierReleaseReadsTheSame) {
+  const BowVector v = {{3, 0.1f}, {70, 0.6f}, {900000, 0.3f}};
+  const std::string old = VersionOneBlob(v);
+  StatusOr<BowVector> back = DeserializeBowVector(old);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(*back, v);
+  std::string bad = old;
+  bad[14] ^= 4;
+  EXPECT_EQ(DeserializeBowVector(bad).status().code(), StatusCode::kDataLoss);
 }
 
 }  // namespace

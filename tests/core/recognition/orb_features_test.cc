@@ -4,6 +4,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/common/blob_header.h"
+
 #include "tests/core/recognition/recognition_test_util.h"
 
 namespace exomap::core::recognition {
@@ -89,6 +91,49 @@ TEST(OrbFeaturesTest, CorruptOrTruncatedBlobIsDataLoss) {
   EXPECT_EQ(DeserializeOrbFeatures(blob.substr(0, blob.size() - 7)).status().code(),
             StatusCode::kDataLoss);
   EXPECT_EQ(DeserializeOrbFeatures("").status().code(), StatusCode::kDataLoss);
+}
+
+// The version-1 bytes earlier releases stored: "EXOF", version 1 and the descriptor length
+// as uint16, the count, the keypoints (x, y, size, angle, response, octave), the descriptors,
+// then a CRC-32 of all of that.
+std::string VersionOneBlob(const OrbFeatures& f) {
+  std::string out = "EXOF";
+  auto put = [&out](const auto& x) { out.append(reinterpret_cast<const char*>(&x), sizeof(x)); };
+  put(uint16_t{1});
+  put(uint16_t{32});
+  put(static_cast<uint32_t>(f.keypoints.size()));
+  for (const cv::KeyPoint& k : f.keypoints) {
+    put(k.pt.x), put(k.pt.y), put(k.size), put(k.angle), put(k.response);
+    put(static_cast<int32_t>(k.octave));
+  }
+  out.append(reinterpret_cast<const char*>(f.descriptors.data), f.descriptors.total());
+  put(Crc32(out));
+  return out;
+}
+
+TEST(OrbFeaturesTest, BlobStoredByAnEarlierReleaseReadsTheSame) {
+  StatusOr<OrbFeatures> f = ExtractOrb(TexturedImage(6));
+  ASSERT_TRUE(f.ok());
+  ASSERT_FALSE(f->keypoints.empty());
+  const std::string old = VersionOneBlob(*f);
+  StatusOr<OrbFeatures> g = DeserializeOrbFeatures(old);
+  ASSERT_TRUE(g.ok()) << g.status().ToString();
+  EXPECT_EQ(SerializeOrbFeatures(*g), SerializeOrbFeatures(*f));
+  EXPECT_EQ(cv::norm(f->descriptors, g->descriptors, cv::NORM_HAMMING), 0);
+  std::string flipped = old;
+  flipped[old.size() / 2] ^= 0x10;
+  EXPECT_EQ(DeserializeOrbFeatures(flipped).status().code(), StatusCode::kDataLoss);
+}
+
+TEST(OrbFeaturesTest, AFlippedByteNamesTheCrcMismatch) {
+  StatusOr<OrbFeatures> f = ExtractOrb(TexturedImage(5));
+  ASSERT_TRUE(f.ok());
+  std::string blob = SerializeOrbFeatures(*f);
+  blob[blob.size() - 3] ^= 0x01;  // a descriptor bit
+  const Status status = DeserializeOrbFeatures(blob).status();
+  EXPECT_EQ(status.code(), StatusCode::kDataLoss);
+  EXPECT_NE(status.message().find("ORB feature blob: CRC mismatch"), std::string::npos)
+      << status.message();
 }
 
 TEST(OrbFeaturesTest, EmptyFeaturesRoundTrip) {

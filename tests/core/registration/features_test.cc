@@ -33,7 +33,7 @@ TEST(FeaturesTest, BlobRoundTripIsExact) {
   ASSERT_TRUE(f.ok()) << f.status().ToString();
   ASSERT_GT(f->size(), 100u);
   const std::string blob = SerializeFeatures(*f);
-  EXPECT_EQ(blob.size(), 24 + f->size() * (24 + 128));
+  EXPECT_EQ(blob.size(), 20 + 16 + f->size() * (24 + 128));
   auto back = DeserializeFeatures(blob);
   ASSERT_TRUE(back.ok()) << back.status().ToString();
   ASSERT_EQ(back->size(), f->size());
@@ -72,6 +72,55 @@ TEST(FeaturesTest, CorruptBlobsAreDataLoss) {
   std::string wrong_version = blob;
   wrong_version[4] = 9;
   EXPECT_EQ(DeserializeFeatures(wrong_version).status().code(), StatusCode::kDataLoss);
+}
+
+// The version-1 bytes earlier releases stored: "EXSF", version 1, then width, height,
+// count, descriptor length and the keypoints, with no size and no CRC.
+std::string VersionOneBlob(const ImageFeatures& f) {
+  std::string out = "EXSF";
+  auto u32 = [&out](uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  auto f32 = [&out](float v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  u32(1);
+  u32(f.image_width);
+  u32(f.image_height);
+  u32(static_cast<uint32_t>(f.size()));
+  u32(128);
+  for (size_t i = 0; i < f.size(); ++i) {
+    const cv::KeyPoint& k = f.keypoints[i];
+    f32(k.pt.x), f32(k.pt.y), f32(k.size), f32(k.angle), f32(k.response);
+    u32(static_cast<uint32_t>(k.octave));
+    for (int j = 0; j < 128; ++j) {
+      out.push_back(static_cast<char>(cv::saturate_cast<uchar>(f.descriptors.at<float>(i, j))));
+    }
+  }
+  return out;
+}
+
+TEST(FeaturesTest, BlobStoredByAnEarlierReleaseReadsTheSame) {
+  auto f = ExtractSift(testing::RandomTexture(256, 4));
+  ASSERT_TRUE(f.ok());
+  ASSERT_GT(f->size(), 10u);
+  auto old = DeserializeFeatures(VersionOneBlob(*f));
+  ASSERT_TRUE(old.ok()) << old.status().ToString();
+  auto now = DeserializeFeatures(SerializeFeatures(*f));
+  ASSERT_TRUE(now.ok());
+  EXPECT_EQ(SerializeFeatures(*old), SerializeFeatures(*now));
+  EXPECT_EQ(old->image_width, f->image_width);
+  EXPECT_EQ(cv::norm(f->descriptors, old->descriptors, cv::NORM_INF), 0.0);
+  const std::string cut = VersionOneBlob(*f);
+  EXPECT_EQ(DeserializeFeatures(cut.substr(0, cut.size() - 1)).status().code(),
+            StatusCode::kDataLoss);
+}
+
+TEST(FeaturesTest, AFlippedByteIsDataLoss) {
+  auto f = ExtractSift(testing::RandomTexture(256, 5));
+  ASSERT_TRUE(f.ok());
+  std::string blob = SerializeFeatures(*f);
+  blob[blob.size() - 7] ^= 0x01;  // one descriptor byte: still parses, the CRC differs
+  const Status status = DeserializeFeatures(blob).status();
+  EXPECT_EQ(status.code(), StatusCode::kDataLoss);
+  EXPECT_NE(status.message().find("SIFT feature blob: CRC mismatch"), std::string::npos)
+      << status.message();
 }
 
 TEST(FeaturesTest, BadImagesAreInvalidArgument) {
