@@ -135,6 +135,11 @@ workers: 0
 # keeps the previous tokens. Without tokens_file every caller may call everything.
 # audit_log: one line per DeleteSession, Rollback, RemergeSession and RetrainVocabulary
 # (who, peer, what, when, result). Default: beside the store, <store dir>/<name>.audit.log.
+# It is rotated past audit_log_max_bytes (default 16 MiB; 0: never, for an outside
+# logrotate, which then sends SIGHUP to reopen it) into PATH.1 ... PATH.<audit_log_keep>
+# (default 5).
 # auth:
 #   tokens_file: /etc/exomap/tokens
 #   audit_log: /var/lib/exomap/exomap.audit.log
+#   audit_log_max_bytes: 16777216
+#   audit_log_keep: 5

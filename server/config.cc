@@ -73,7 +73,20 @@ core::Status ReadTls(const YAML::Node& node, TlsConfig* tls) {
 }
 
 core::Status ReadAuth(const YAML::Node& node, AuthConfig* auth) {
-  return ReadPaths(node, "auth",
+  if (!node.IsMap()) return core::InvalidArgument("key 'auth' must be a mapping");
+  YAML::Node paths;  // the path keys, read as ReadPaths reads them
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (key == "audit_log_max_bytes") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, "auth." + key, &auth->audit_log_max_bytes));
+    } else if (key == "audit_log_keep") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, "auth." + key, &auth->audit_log_keep));
+    } else {
+      paths[key] = item.second;
+    }
+  }
+  if (paths.size() == 0) return core::Status::Ok();
+  return ReadPaths(paths, "auth",
                    {{"tokens_file", &auth->tokens_file}, {"audit_log", &auth->audit_log}});
 }
 
@@ -240,6 +253,12 @@ core::Status ValidateConfig(const ServerConfig& config) {
   }
   if (config.blob_cache_bytes < 0) return core::InvalidArgument("blob_cache_bytes must be >= 0");
   if (config.map_cache_bytes < 0) return core::InvalidArgument("map_cache_bytes must be >= 0");
+  if (config.auth.audit_log_max_bytes < 0 || config.auth.audit_log_keep < 0 ||
+      config.auth.audit_log_keep > 100) {
+    return core::InvalidArgument(
+        "auth.audit_log_max_bytes must be >= 0 (0: never rotate) and auth.audit_log_keep "
+        "between 0 and 100");
+  }
   if (config.log_format != "text" && config.log_format != "json") {
     return core::InvalidArgument("log_format must be 'text' or 'json'");
   }

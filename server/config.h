@@ -23,6 +23,8 @@ struct TlsConfig {
 struct AuthConfig {
   std::string tokens_file;  // ROLE NAME SHA256HEX lines; empty: every caller may do everything
   std::string audit_log;    // admin actions; empty: beside the store (DefaultAuditLogPath)
+  int64_t audit_log_max_bytes = 16ll << 20;  // rotated past this; 0: never (outside logrotate)
+  int audit_log_keep = 5;                    // rotated files kept (PATH.1 ... PATH.keep)
 };
 
 // Calls in flight at once, and how long an upload may wait for its client (calls: in the

@@ -131,7 +131,8 @@ core::Status ExomapServer::StartAuth() {
   ctx_.auth = authorizer_.get();
   const std::string audit_path =
       auth.audit_log.empty() ? auth::DefaultAuditLogPath(ctx_.config.store_path) : auth.audit_log;
-  core::StatusOr<std::unique_ptr<auth::AuditLog>> audit = auth::AuditLog::Open(audit_path);
+  core::StatusOr<std::unique_ptr<auth::AuditLog>> audit = auth::AuditLog::Open(
+      audit_path, {auth.audit_log_max_bytes, auth.audit_log_keep});
   if (!audit.ok()) return audit.status();
   audit_log_ = std::move(audit).value();
   ctx_.audit = audit_log_.get();
@@ -140,6 +141,11 @@ core::Status ExomapServer::StartAuth() {
 }
 
 core::Status ExomapServer::ReloadTokens() {
+  if (audit_log_) {
+    if (core::Status reopened = audit_log_->Reopen(); !reopened.ok()) {
+      spdlog::error("SIGHUP: {}; still appending to the file open before", reopened.message());
+    }
+  }
   core::Status reloaded = authorizer_ ? authorizer_->Reload() : core::Status::Ok();
   if (!reloaded.ok()) {
     spdlog::error("SIGHUP: tokens not reloaded, the previous ones stay in force: {}",

@@ -45,8 +45,9 @@ class ExomapServer {
   // Blocks until Shutdown() has completed.
   void Wait();
 
-  // Re-reads auth.tokens_file (SIGHUP): new tokens work and removed ones fail from the next
-  // call on. A bad file keeps the tokens in force; the error says why. Logs either outcome.
+  // Re-reads auth.tokens_file and reopens the audit log (SIGHUP): new tokens work and
+  // removed ones fail from the next call on. A bad file keeps the tokens in force; the
+  // error says why. Logs either outcome.
   core::Status ReloadTokens();
 
  private:

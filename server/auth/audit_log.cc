@@ -74,19 +74,60 @@ std::string DefaultAuditLogPath(const std::string& store_path) {
   return (store.parent_path() / (store.stem().string() + ".audit.log")).string();
 }
 
-core::StatusOr<std::unique_ptr<AuditLog>> AuditLog::Open(const std::string& path) {
+core::StatusOr<std::unique_ptr<AuditLog>> AuditLog::Open(const std::string& path,
+                                                        AuditRotation rotation) {
   std::unique_ptr<AuditLog> log(new AuditLog());
   log->path_ = path;
-  log->file_ = std::fopen(path.c_str(), "a");
-  if (!log->file_) {
-    return core::FailedPrecondition("auth.audit_log: cannot open " + path +
-                                    " for appending: " + std::strerror(errno));
-  }
+  log->rotation_ = rotation;
+  std::lock_guard<std::mutex> lock(log->mutex_);
+  EXOMAP_RETURN_IF_ERROR(log->OpenLocked());
   return log;
 }
 
 AuditLog::~AuditLog() {
   if (file_) std::fclose(file_);
+}
+
+core::Status AuditLog::OpenLocked() {
+  FILE* file = std::fopen(path_.c_str(), "a");
+  if (!file) {
+    return core::FailedPrecondition("auth.audit_log: cannot open " + path_ +
+                                    " for appending: " + std::strerror(errno));
+  }
+  if (file_) std::fclose(file_);
+  file_ = file;
+  std::error_code error;
+  const auto size = std::filesystem::file_size(path_, error);
+  bytes_ = error ? 0 : static_cast<int64_t>(size);
+  return core::Status::Ok();
+}
+
+core::Status AuditLog::Reopen() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return OpenLocked();
+}
+
+void AuditLog::RotateLocked() {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const auto numbered = [&](int k) { return path_ + "." + std::to_string(k); };
+  fs::remove(numbered(rotation_.keep), error);
+  for (int k = rotation_.keep - 1; k >= 1; --k) {
+    if (fs::exists(numbered(k), error)) fs::rename(numbered(k), numbered(k + 1), error);
+  }
+  if (rotation_.keep > 0) {
+    fs::rename(path_, numbered(1), error);
+  } else {
+    fs::remove(path_, error);
+  }
+  if (error) {
+    spdlog::error("audit log {}: rotation failed ({}); appending to it as it is", path_,
+                  error.message());
+    return;
+  }
+  if (core::Status opened = OpenLocked(); !opened.ok()) {
+    spdlog::error("audit log {}: {}", path_, opened.message());
+  }
 }
 
 void AuditLog::Write(const AuditRecord& r) {
@@ -96,9 +137,15 @@ void AuditLog::Write(const AuditRecord& r) {
                            ClientText(r.peer) + "\" status=" + CodeName(r.status.error_code()) +
                            " message=\"" + ClientText(r.status.error_message()) + "\"\n";
   std::lock_guard<std::mutex> lock(mutex_);
+  if (rotation_.max_bytes > 0 && bytes_ > 0 &&
+      bytes_ + static_cast<int64_t>(line.size()) > rotation_.max_bytes) {
+    RotateLocked();
+  }
   if (std::fputs(line.c_str(), file_) < 0 || std::fflush(file_) != 0) {
     spdlog::error("audit log {}: write failed: {}", path_, std::strerror(errno));
+    return;
   }
+  bytes_ += static_cast<int64_t>(line.size());
 }
 
 }  // namespace exomap::server::auth

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 #include <set>
 #include <sstream>
 
@@ -255,6 +256,68 @@ TEST(AuditLogTest, AppendsOneEscapedLinePerRecord) {
   EXPECT_LT(second.size(), 400u);
   EXPECT_EQ(DefaultAuditLogPath("/var/lib/exomap/exomap.db"), "/var/lib/exomap/exomap.audit.log");
   std::filesystem::remove(path);
+}
+
+// Lines in a file, one a string.
+std::vector<std::string> LinesOf(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+TEST(AuditLogTest, RotatesPastItsBoundKeepingTheNewestFiles) {
+  const std::filesystem::path path = TempPath("rotated.audit.log");
+  const auto numbered = [&](int k) {
+    return std::filesystem::path(path.string() + "." + std::to_string(k));
+  };
+  for (int k = 0; k <= 3; ++k) std::filesystem::remove(k ? numbered(k) : path);
+  const AuditRecord record{"Rollback", "to_version=1", "ops", Role::kAdmin, "ipv4:127.0.0.1:1",
+                           grpc::Status::OK};
+  {
+    auto log = AuditLog::Open(path.string(), {.max_bytes = 400, .keep = 2});
+    ASSERT_TRUE(log.ok());
+    for (int i = 0; i < 12; ++i) {
+      AuditRecord r = record;
+      r.argument = "to_version=" + std::to_string(i);
+      (*log)->Write(r);
+    }
+  }
+  // Every file is within its bound, only `keep` rotated files remain, and the newest lines
+  // are in PATH, the ones before in PATH.1, with none lost between them.
+  ASSERT_TRUE(std::filesystem::exists(numbered(1)));
+  ASSERT_TRUE(std::filesystem::exists(numbered(2)));
+  EXPECT_FALSE(std::filesystem::exists(numbered(3)));
+  for (const auto& file : {path, numbered(1), numbered(2)}) {
+    EXPECT_LE(std::filesystem::file_size(file), 400u) << file;
+  }
+  const std::vector<std::string> newest = LinesOf(path), before = LinesOf(numbered(1));
+  ASSERT_FALSE(newest.empty());
+  ASSERT_FALSE(before.empty());
+  EXPECT_THAT(newest.back(), HasSubstr("arg=\"to_version=11\""));
+  const size_t n = before.size() + newest.size();
+  EXPECT_THAT(before.front(), HasSubstr("arg=\"to_version=" + std::to_string(12 - n) + "\""));
+  for (int k = 0; k <= 2; ++k) std::filesystem::remove(k ? numbered(k) : path);
+}
+
+TEST(AuditLogTest, ReopenFollowsAnOutsideRotation) {
+  const std::filesystem::path path = TempPath("reopened.audit.log");
+  const std::filesystem::path moved = path.string() + ".moved";
+  std::filesystem::remove(path);
+  std::filesystem::remove(moved);
+  auto log = AuditLog::Open(path.string(), {.max_bytes = 0, .keep = 0});
+  ASSERT_TRUE(log.ok());
+  const AuditRecord record{"Rollback", "to_version=1", "ops", Role::kAdmin, "peer",
+                           grpc::Status::OK};
+  (*log)->Write(record);
+  std::filesystem::rename(path, moved);  // what logrotate does before its postrotate SIGHUP
+  (*log)->Write(record);                 // still the moved file: it is open
+  ASSERT_TRUE((*log)->Reopen().ok());
+  (*log)->Write(record);
+  EXPECT_EQ(LinesOf(moved).size(), 2u);
+  EXPECT_EQ(LinesOf(path).size(), 1u);
+  std::filesystem::remove(path);
+  std::filesystem::remove(moved);
 }
 
 TEST(ClientTextTest, TruncatesAndEscapes) {

@@ -72,6 +72,24 @@ TEST(ConfigTest, MapCostKeysAreReadAndChecked) {
   EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("workers"));
 }
 
+TEST(ConfigTest, AuditLogRotationKeysAreReadAndChecked) {
+  ServerConfig config;
+  EXPECT_EQ(config.auth.audit_log_max_bytes, 16ll << 20);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("audit", "auth:\n  audit_log: /tmp/a.log\n"
+                                                "  audit_log_max_bytes: 0\n  audit_log_keep: 2\n"),
+                             &config)
+                  .ok());
+  EXPECT_EQ(config.auth.audit_log, "/tmp/a.log");
+  EXPECT_EQ(config.auth.audit_log_max_bytes, 0);
+  EXPECT_EQ(config.auth.audit_log_keep, 2);
+  EXPECT_TRUE(ValidateConfig(config).ok());
+  config.auth.audit_log_keep = -1;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("audit_log_keep"));
+  EXPECT_THAT(LoadConfigFile(WriteTemp("audit2", "auth:\n  audit_log_rotate: 1\n"), &config)
+                  .message(),
+              HasSubstr("unknown key 'auth.audit_log_rotate'"));
+}
+
 TEST(ConfigTest, MovedSessionMapsAreCastUnlessTheConfigSaysResample) {
   ServerConfig config;
   EXPECT_EQ(config.moved_session_maps, "cast");
