@@ -1,5 +1,6 @@
 // Time association and point-set alignment for trajectory evaluation.
 
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -99,37 +100,27 @@ StatusOr<Alignment> AlignPoints(const std::vector<Eigen::Vector3d>& from,
     return FailedPrecondition("only " + std::to_string(n) +
                               " matched pose(s); alignment needs at least 3");
   }
-  Eigen::Vector3d mean_from = Eigen::Vector3d::Zero(), mean_to = Eigen::Vector3d::Zero();
+  Eigen::Matrix3Xd source(3, n), target(3, n);
   for (size_t i = 0; i < n; ++i) {
-    mean_from += from[i];
-    mean_to += to[i];
+    source.col(static_cast<Eigen::Index>(i)) = from[i];
+    target.col(static_cast<Eigen::Index>(i)) = to[i];
   }
-  mean_from /= n;
-  mean_to /= n;
-  Eigen::Matrix3d sigma = Eigen::Matrix3d::Zero();
-  double var_from = 0;
-  for (size_t i = 0; i < n; ++i) {
-    sigma += (to[i] - mean_to) * (from[i] - mean_from).transpose();
-    var_from += (from[i] - mean_from).squaredNorm();
+  const Eigen::Matrix3Xd source_centred = source.colwise() - source.rowwise().mean();
+  const Eigen::Matrix3Xd target_centred = target.colwise() - target.rowwise().mean();
+  if (with_scale && !(source_centred.squaredNorm() / static_cast<double>(n) > 1e-18)) {
+    return FailedPrecondition("estimate positions all coincide; scale is undefined");
   }
-  sigma /= n;
-  var_from /= n;
-  Eigen::JacobiSVD<Eigen::Matrix3d> svd(sigma, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
-  if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0) s(2, 2) = -1;
-  const Eigen::Vector3d d = svd.singularValues();
+  // Umeyama's cross-covariance: (nearly) rank one when the points are (nearly) collinear.
+  const Eigen::Matrix3d sigma =
+      target_centred * source_centred.transpose() / static_cast<double>(n);
+  const Eigen::Vector3d d = sigma.jacobiSvd().singularValues();
+  const Eigen::Matrix4d fit = Eigen::umeyama(source, target, with_scale);
 
   Alignment alignment;
   alignment.degenerate = !(d(1) > 1e-6 * d(0)) || d(0) <= 0;
-  if (with_scale) {
-    if (!(var_from > 1e-18)) {
-      return FailedPrecondition("estimate positions all coincide; scale is undefined");
-    }
-    alignment.scale = (d.asDiagonal() * s).trace() / var_from;
-  }
-  const Eigen::Matrix3d r = svd.matrixU() * s * svd.matrixV().transpose();
-  alignment.T_gt_est.linear() = r;
-  alignment.T_gt_est.translation() = mean_to - alignment.scale * r * mean_from;
+  alignment.scale = with_scale ? fit.block<3, 1>(0, 0).norm() : 1.0;
+  alignment.T_gt_est.linear() = fit.topLeftCorner<3, 3>() / alignment.scale;
+  alignment.T_gt_est.translation() = fit.topRightCorner<3, 1>();
   return alignment;
 }
 
