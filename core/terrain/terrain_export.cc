@@ -80,19 +80,19 @@ core::Status WriteNav2Map(const ElevationMap& map, const std::string& dir, const
   if (ec) return core::InvalidArgument("cannot create directory " + dir + ": " + ec.message());
   const std::filesystem::path pgm = std::filesystem::path(dir) / (name + ".pgm");
   const std::filesystem::path yaml = std::filesystem::path(dir) / (name + ".yaml");
-  std::string pixels(static_cast<size_t>(g.cell_count()), static_cast<char>(kUnknownPixel));
+  cv::Mat pixels(g.height, g.width, CV_8UC1, cv::Scalar(kUnknownPixel));
   for (int row = 0; row < g.height; ++row)
     for (int col = 0; col < g.width; ++col) {
       const float t = map.traversability[g.Index(col, row)];
       if (std::isnan(t)) continue;
-      pixels[static_cast<size_t>(ImageRow(g, row)) * g.width + col] =
-          static_cast<char>(t >= traversable_threshold ? kFreePixel : kOccupiedPixel);
+      pixels.at<uint8_t>(ImageRow(g, row), col) =
+          t >= traversable_threshold ? kFreePixel : kOccupiedPixel;
     }
-  {
-    std::ofstream out(pgm, std::ios::binary);
-    out << "P5\n# exomap traversability\n" << g.width << " " << g.height << "\n255\n";
-    out.write(pixels.data(), static_cast<std::streamsize>(pixels.size()));
-    if (!out) return core::InvalidArgument("cannot write " + pgm.string());
+  try {  // binary P5, which Nav2's map_server reads
+    if (!cv::imwrite(pgm.string(), pixels, {cv::IMWRITE_PXM_BINARY, 1}))
+      return core::InvalidArgument("cannot write " + pgm.string());
+  } catch (const cv::Exception& e) {
+    return core::InvalidArgument("cannot write " + pgm.string() + ": " + e.what());
   }
   std::ofstream out(yaml);
   out.precision(10);

@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <unistd.h>
+#include <vector>
 
 namespace exomap::core::terrain {
 namespace {
@@ -33,28 +34,16 @@ TEST(TerrainExportTest, Nav2MapIsTrinaryPgmWithMatchingYaml) {
   const auto dir = TempDir("nav2");
   ASSERT_TRUE(WriteNav2Map(SmallMap(), dir.string(), "floor").ok());
   std::ifstream pgm(dir / "floor.pgm", std::ios::binary);
-  std::string magic, comment;
-  int width = 0, height = 0, maxval = 0;
-  pgm >> magic;
-  pgm.ignore(1);
-  std::getline(pgm, comment);
-  pgm >> width >> height >> maxval;
-  pgm.ignore(1);
-  EXPECT_EQ(magic, "P5");
-  EXPECT_EQ(width, 4);
-  EXPECT_EQ(height, 3);
-  EXPECT_EQ(maxval, 255);
-  std::string pixels(12, '\0');
-  pgm.read(pixels.data(), 12);
-  ASSERT_TRUE(pgm);
-  // Image row 0 is the highest y: unknown; then half blocked; then free.
-  const std::string expected = {'\xcd', '\xcd', '\xcd', '\xcd', '\0', '\0', '\0', '\0',
-                                '\xfe', '\xfe', '\xfe', '\xfe'};
-  EXPECT_EQ(pixels, expected);
-  // The same file must load through OpenCV with the same size.
+  std::string magic(2, '\0');
+  pgm.read(magic.data(), 2);
+  EXPECT_EQ(magic, "P5");  // binary PGM, as Nav2's map_server reads
   const cv::Mat loaded = cv::imread((dir / "floor.pgm").string(), cv::IMREAD_UNCHANGED);
-  EXPECT_EQ(loaded.cols, 4);
-  EXPECT_EQ(loaded.rows, 3);
+  ASSERT_EQ(loaded.type(), CV_8UC1);
+  ASSERT_EQ(loaded.cols, 4);
+  ASSERT_EQ(loaded.rows, 3);
+  // Image row 0 is the highest y: unknown; then half blocked; then free.
+  const std::vector<uint8_t> expected = {205, 205, 205, 205, 0, 0, 0, 0, 254, 254, 254, 254};
+  EXPECT_EQ(std::vector<uint8_t>(loaded.datastart, loaded.dataend), expected);
 
   std::ifstream yaml(dir / "floor.yaml");
   std::stringstream text;
