@@ -95,4 +95,29 @@ core::merge::MapEventKind FromProto(v1::MapEventKind kind) {
   }
 }
 
+v1::PlanStatus ToProto(core::planning::PlanStatus status) {
+  using core::planning::PlanStatus;
+  switch (status) {
+    case PlanStatus::kOk: return v1::PLAN_STATUS_OK;
+    case PlanStatus::kStartNotTraversable: return v1::PLAN_STATUS_START_NOT_TRAVERSABLE;
+    case PlanStatus::kGoalNotTraversable: return v1::PLAN_STATUS_GOAL_NOT_TRAVERSABLE;
+    case PlanStatus::kDisconnected: return v1::PLAN_STATUS_DISCONNECTED;
+    case PlanStatus::kDeadlineExceeded: return v1::PLAN_STATUS_DEADLINE_EXCEEDED;
+    case PlanStatus::kNoMap: return v1::PLAN_STATUS_NO_MAP;
+  }
+  return v1::PLAN_STATUS_UNSPECIFIED;
+}
+
+core::planning::PlanStatus FromProto(v1::PlanStatus status) {
+  using core::planning::PlanStatus;
+  switch (status) {
+    case v1::PLAN_STATUS_OK: return PlanStatus::kOk;
+    case v1::PLAN_STATUS_START_NOT_TRAVERSABLE: return PlanStatus::kStartNotTraversable;
+    case v1::PLAN_STATUS_GOAL_NOT_TRAVERSABLE: return PlanStatus::kGoalNotTraversable;
+    case v1::PLAN_STATUS_DISCONNECTED: return PlanStatus::kDisconnected;
+    case v1::PLAN_STATUS_DEADLINE_EXCEEDED: return PlanStatus::kDeadlineExceeded;
+    default: return PlanStatus::kNoMap;
+  }
+}
+
 }  // namespace exomap::api

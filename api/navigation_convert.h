@@ -6,6 +6,7 @@
 
 #include "core/common/status.h"
 #include "core/merge/merge_stage.h"
+#include "core/planning/roadmap.h"
 #include "core/terrain/elevation_map.h"
 #include "exomap/v1/navigation.pb.h"
 
@@ -32,6 +33,10 @@ core::Status FromProto(const v1::Region& in, Eigen::Vector2d* min, Eigen::Vector
 
 // A region message of the box [min, max].
 v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max);
+
+// Plan statuses across the boundary; an unset or unknown value reads as kNoMap.
+v1::PlanStatus ToProto(core::planning::PlanStatus status);
+core::planning::PlanStatus FromProto(v1::PlanStatus status);
 
 // Map event kinds across the boundary; an unset or unknown value reads as kCurrent (a new
 // head: treat the whole map as changed).

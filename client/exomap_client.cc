@@ -1,5 +1,6 @@
 #include "client/exomap_client.h"
 
+#include "api/event_convert.h"
 #include "api/grpc_status.h"
 #include "api/session_convert.h"
 #include "client/bundle/bundle.h"
@@ -155,11 +156,7 @@ core::StatusOr<MergeProgress> ExomapClient::WatchSession(
   v1::MergeProgress message;
   MergeProgress last;
   while (reader->Read(&message)) {
-    last = MergeProgress{api::FromProto(message.merge_stage()),         message.fraction(),
-                         api::FromProto(message.state()), message.reason(),
-                         message.keyframes_done(), message.candidates(),
-                         message.inter_session_edges(), message.map_version(),
-                         message.done()};
+    last = api::FromProto(message);
     if (on_progress) on_progress(last);
   }
   grpc::Status status = reader->Finish();

@@ -13,11 +13,11 @@
 
 #include <Eigen/Core>
 
+#include "api/events.h"
 #include "client/connection.h"
 #include "core/common/status.h"
-#include "core/merge/merge_stage.h"
-#include "core/store/map_store.h"
 #include "core/session/session.h"
+#include "core/store/map_store.h"
 #include "core/store/session_store.h"
 #include "exomap/v1/admin_service.grpc.pb.h"
 #include "exomap/v1/map_service.grpc.pb.h"
@@ -45,18 +45,8 @@ struct SessionDetails {
   std::optional<core::SessionHeader> header;
 };
 
-// Where a session's merge stands (see exomap.v1.MergeProgress).
-struct MergeProgress {
-  core::merge::MergeStage stage = core::merge::MergeStage::kQueued;
-  double fraction = 0;
-  core::SessionState state = core::SessionState::kReceived;
-  std::string reason;
-  int64_t keyframes_done = 0;
-  int64_t candidates = 0;
-  int64_t inter_session_edges = 0;
-  int64_t map_version = 0;
-  bool done = false;
-};
+// Where a session's merge stands (exomap.v1.MergeProgress).
+using api::MergeProgress;
 
 // One optimised pose of a trajectory in the map frame.
 struct TrajectoryPose {

@@ -2,6 +2,7 @@
 
 #include <thread>
 
+#include "api/event_convert.h"
 #include "api/grpc_status.h"
 #include "api/navigation_convert.h"
 #include "client/exomap_client.h"
@@ -9,21 +10,9 @@
 namespace exomap::client {
 namespace {
 
-PlanStatus FromProto(v1::PlanStatus status) {
-  switch (status) {
-    case v1::PLAN_STATUS_OK: return PlanStatus::kOk;
-    case v1::PLAN_STATUS_START_NOT_TRAVERSABLE: return PlanStatus::kStartNotTraversable;
-    case v1::PLAN_STATUS_GOAL_NOT_TRAVERSABLE: return PlanStatus::kGoalNotTraversable;
-    case v1::PLAN_STATUS_DISCONNECTED: return PlanStatus::kDisconnected;
-    case v1::PLAN_STATUS_DEADLINE_EXCEEDED: return PlanStatus::kDeadlineExceeded;
-    case v1::PLAN_STATUS_NO_MAP: return PlanStatus::kNoMap;
-    default: return PlanStatus::kNoMap;
-  }
-}
-
 PlanResult FromProto(const v1::PlanPathResponse& r) {
   PlanResult plan;
-  plan.status = FromProto(r.status());
+  plan.status = api::FromProto(r.status());
   plan.message = r.message();
   plan.length = r.length();
   plan.version = r.version();
@@ -31,14 +20,6 @@ PlanResult FromProto(const v1::PlanPathResponse& r) {
   for (const v1::Waypoint& w : r.waypoints()) plan.waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
   plan.places.assign(r.places().begin(), r.places().end());
   return plan;
-}
-
-MapEvent FromProto(const v1::MapEvent& e) {
-  MapEvent event{e.sequence(), e.version(), api::FromProto(e.event_kind()), e.session_id(), {}};
-  for (const v1::Region& r : e.changed_regions()) {
-    event.changed_regions.push_back({{r.min_x(), r.min_y()}, {r.max_x(), r.max_y()}});
-  }
-  return event;
 }
 
 void SetPoint(const Eigen::Vector2d& p, v1::Point2* out) {
@@ -54,18 +35,6 @@ bool IsPermanent(const core::Status& status) {
 }
 
 }  // namespace
-
-const char* PlanStatusName(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kOk: return "OK";
-    case PlanStatus::kStartNotTraversable: return "START_NOT_TRAVERSABLE";
-    case PlanStatus::kGoalNotTraversable: return "GOAL_NOT_TRAVERSABLE";
-    case PlanStatus::kDisconnected: return "DISCONNECTED";
-    case PlanStatus::kDeadlineExceeded: return "DEADLINE_EXCEEDED";
-    case PlanStatus::kNoMap: return "NO_MAP";
-  }
-  return "UNKNOWN";
-}
 
 void WatchCanceller::Cancel() {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -129,7 +98,7 @@ core::StatusOr<ElevationResult> NavigationClient::GetElevationMap(
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + options_.call_timeout);
   v1::GetElevationMapRequest request;
-  if (region) *request.mutable_region() = api::ToRegionProto(region->min, region->max);
+  if (region) *request.mutable_region() = api::ToRegionProto(region->first, region->second);
   request.set_version(version);
   v1::GetElevationMapResponse response;
   grpc::Status status = stub_->GetElevationMap(&context, request, &response);
@@ -150,7 +119,7 @@ core::Status NavigationClient::WatchMap(int64_t after_sequence,
   v1::MapEvent message;
   bool stopped_by_callback = false;
   while (reader->Read(&message)) {
-    if (!on_event(FromProto(message))) {
+    if (!on_event(api::FromProto(message))) {
       stopped_by_callback = true;
       context.TryCancel();
       break;

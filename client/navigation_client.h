@@ -15,26 +15,21 @@
 #include <string>
 #include <vector>
 
+#include "api/events.h"
+#include "api/plan_status.h"
 #include "client/connection.h"
 #include "core/common/status.h"
-#include "core/merge/merge_stage.h"
+#include "core/planning/roadmap.h"
 #include "core/terrain/elevation_map.h"
 #include "exomap/v1/map_service.grpc.pb.h"
 
 namespace exomap::client {
 
-// Why a plan has, or has no, path (exomap.v1.PlanStatus).
-enum class PlanStatus {
-  kOk,
-  kStartNotTraversable,
-  kGoalNotTraversable,
-  kDisconnected,
-  kDeadlineExceeded,  // the server's planning budget ran out
-  kNoMap,             // the head version has no terrain to plan on
-};
+// Why a plan has, or has no, path (exomap.v1.PlanStatus): core's planner status.
+using PlanStatus = core::planning::PlanStatus;
 
 // "OK", "START_NOT_TRAVERSABLE", ... (the proto names without the prefix).
-const char* PlanStatusName(PlanStatus status);
+using api::PlanStatusProtoName;
 
 // One pose along a path, map frame.
 struct Waypoint {
@@ -53,20 +48,11 @@ struct PlanResult {
   bool ok() const { return status == PlanStatus::kOk; }
 };
 
-// An x-y box of the map frame.
-struct Region {
-  Eigen::Vector2d min = Eigen::Vector2d::Zero();
-  Eigen::Vector2d max = Eigen::Vector2d::Zero();
-};
+// An x-y box of the map frame: (min corner, max corner).
+using Region = core::planning::Region;
 
 // A new head map version (exomap.v1.MapEvent).
-struct MapEvent {
-  int64_t sequence = 0;
-  int64_t version = 0;
-  core::merge::MapEventKind kind = core::merge::MapEventKind::kCurrent;
-  std::string session_id;
-  std::vector<Region> changed_regions;  // empty: unknown, treat as everywhere
-};
+using api::MapEvent;
 
 // The layers of (a region of) a map version's elevation map.
 struct ElevationResult {

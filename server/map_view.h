@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "api/events.h"
 #include "core/localization/localizer.h"
 #include "core/merge/map_state.h"
-#include "core/merge/merge_stage.h"
 #include "core/terrain/elevation_map.h"
 #include "core/terrain/place_clusters.h"
 
@@ -45,14 +45,7 @@ struct MapSnapshot {
 };
 
 // What changed between two snapshots, for WatchMap.
-struct MapEvent {
-  int64_t sequence = 0;  // 1, 2, 3... per daemon run
-  int64_t version = 0;   // the new head version
-  core::merge::MapEventKind kind = core::merge::MapEventKind::kCurrent;
-  std::string session_id;  // the merged session; empty for a rollback
-  // x-y boxes (min, max) of the map frame whose cells changed; empty when unknown (all).
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> changed_regions;
-};
+using api::MapEvent;
 
 class MapView {
  public:

@@ -17,8 +17,8 @@ namespace pipeline = core::pipeline;
 
 using merge::MergeStage;
 
-MergeProgressEvent Event(const std::string& id, MergeStage stage, double fraction) {
-  MergeProgressEvent e;
+MergeProgress Event(const std::string& id, MergeStage stage, double fraction) {
+  MergeProgress e;
   e.session_id = id;
   e.stage = stage;
   e.fraction = fraction;
@@ -75,7 +75,7 @@ void MergeJob::Reject(const std::string& session_id, const std::string& reason,
   core::Status stored = store_->RecordRejection(session_id, reason, retry_may_help);
   if (!stored.ok())
     spdlog::error("cannot record rejection of {}: {}", session_id, stored.message());
-  MergeProgressEvent done = Event(session_id, MergeStage::kDone, 1);
+  MergeProgress done = Event(session_id, MergeStage::kDone, 1);
   done.state = SessionState::kRejected;
   done.reason = reason;
   done.done = true;
@@ -173,7 +173,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
     return;
   }
   auto publish = [&](MergeStage stage, double fraction) {
-    MergeProgressEvent e = Event(session_id, stage, fraction);
+    MergeProgress e = Event(session_id, stage, fraction);
     if (stage == MergeStage::kFeatures)
       e.keyframes_done = static_cast<int64_t>(fraction * summary->keyframe_count);
     board.Publish(e);
@@ -207,7 +207,7 @@ void MergeJob::RunMerge(const std::string& session_id, ProgressBoard& board,
       d.registrations_accepted, d.registrations_attempted, FailureCounts(d.registration_failures),
       d.edges_added, d.seconds.registration, d.seconds.loop_registration, d.seconds.pose_graph,
       d.seconds.total, d.anchor_shift_m, d.map_frame_shift_m);
-  MergeProgressEvent done = Event(session_id, MergeStage::kDone, 1);
+  MergeProgress done = Event(session_id, MergeStage::kDone, 1);
   done.state = state;
   done.reason = reason;
   done.keyframes_done = d.keyframes;

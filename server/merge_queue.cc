@@ -7,7 +7,7 @@
 
 namespace exomap::server {
 
-void ProgressBoard::Publish(const MergeProgressEvent& event) {
+void ProgressBoard::Publish(const MergeProgress& event) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     entries_[event.session_id] = Entry{next_seq_++, event};
@@ -15,7 +15,7 @@ void ProgressBoard::Publish(const MergeProgressEvent& event) {
   changed_.notify_all();
 }
 
-bool ProgressBoard::Latest(const std::string& session_id, MergeProgressEvent* event,
+bool ProgressBoard::Latest(const std::string& session_id, MergeProgress* event,
                            int64_t* seq) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = entries_.find(session_id);
@@ -26,7 +26,7 @@ bool ProgressBoard::Latest(const std::string& session_id, MergeProgressEvent* ev
 }
 
 bool ProgressBoard::WaitNewer(const std::string& session_id, int64_t after_seq,
-                              std::chrono::milliseconds timeout, MergeProgressEvent* event,
+                              std::chrono::milliseconds timeout, MergeProgress* event,
                               int64_t* seq) const {
   std::unique_lock<std::mutex> lock(mutex_);
   auto newer = [&] {
@@ -84,7 +84,7 @@ void MergeQueue::Enqueue(const std::string& session_id) {
     }
     queue_.push_back(session_id);
   }
-  MergeProgressEvent queued;
+  MergeProgress queued;
   queued.session_id = session_id;
   board_.Publish(queued);
   wake_.notify_one();
@@ -162,7 +162,7 @@ void MergeQueue::Run() {
     } catch (const std::exception& e) {
       // A bug in a stage must not take the daemon down; the session stays unmerged.
       spdlog::error("merge of session {} failed with an exception: {}", session_id, e.what());
-      MergeProgressEvent failed;
+      MergeProgress failed;
       failed.session_id = session_id;
       failed.stage = core::merge::MergeStage::kDone;
       failed.reason = std::string("internal error during merge: ") + e.what();

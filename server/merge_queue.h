@@ -13,44 +13,32 @@
 #include <string>
 #include <thread>
 
+#include "api/events.h"
 #include "core/common/status.h"
-#include "core/merge/merge_stage.h"
 #include "core/session/session.h"
 
 namespace exomap::server {
 
-// Where one session's merge stands (mirrors exomap.v1.MergeProgress).
-struct MergeProgressEvent {
-  std::string session_id;
-  core::merge::MergeStage stage = core::merge::MergeStage::kQueued;
-  double fraction = 0;
-  core::SessionState state = core::SessionState::kReceived;
-  std::string reason;
-  int64_t keyframes_done = 0;
-  int64_t candidates = 0;
-  int64_t inter_session_edges = 0;
-  int64_t map_version = 0;
-  bool done = false;
-};
+using api::MergeProgress;  // what the board holds per session
 
 // Latest progress per session; watchers wait for changes.
 class ProgressBoard {
  public:
   // Records an event; wakes every watcher.
-  void Publish(const MergeProgressEvent& event);
+  void Publish(const MergeProgress& event);
 
   // The latest event of a session with its sequence number; false when none was published.
-  bool Latest(const std::string& session_id, MergeProgressEvent* event, int64_t* seq) const;
+  bool Latest(const std::string& session_id, MergeProgress* event, int64_t* seq) const;
 
   // Waits until the session has an event newer than `after_seq` or `timeout` passes;
   // returns true with the event when there is one.
   bool WaitNewer(const std::string& session_id, int64_t after_seq,
-                 std::chrono::milliseconds timeout, MergeProgressEvent* event, int64_t* seq) const;
+                 std::chrono::milliseconds timeout, MergeProgress* event, int64_t* seq) const;
 
  private:
   struct Entry {
     int64_t seq = 0;
-    MergeProgressEvent event;
+    MergeProgress event;
   };
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;

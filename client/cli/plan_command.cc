@@ -48,7 +48,7 @@ nlohmann::json ToJson(const PlanResult& plan) {
   for (const Waypoint& w : plan.waypoints) {
     waypoints.push_back({{"x", w.x}, {"y", w.y}, {"z", w.z}, {"yaw", w.yaw}});
   }
-  return {{"status", PlanStatusName(plan.status)},
+  return {{"status", PlanStatusProtoName(plan.status)},
           {"message", plan.message},
           {"length", plan.length},
           {"version", plan.version},
@@ -58,7 +58,7 @@ nlohmann::json ToJson(const PlanResult& plan) {
 }
 
 void PrintPlan(const PlanResult& plan, std::ostream& out) {
-  out << "map version " << plan.version << ": " << PlanStatusName(plan.status);
+  out << "map version " << plan.version << ": " << PlanStatusProtoName(plan.status);
   if (!plan.ok()) {
     out << ": " << plan.message << "\n";
     return;

@@ -52,7 +52,7 @@ void PrintPlan(const exomap::core::StatusOr<PlanResult>& plan, const MapEvent& t
     std::cout << "error: " << plan.status().ToString() << "\n" << std::flush;
     return;
   }
-  std::cout << exomap::client::PlanStatusName(plan->status);
+  std::cout << exomap::client::PlanStatusProtoName(plan->status);
   if (plan->ok()) {
     std::cout << ", " << std::fixed << std::setprecision(2) << plan->length << " m, "
               << plan->waypoints.size() << " waypoints";

@@ -15,6 +15,7 @@ const char* PlanStatusName(PlanStatus status) {
     case PlanStatus::kGoalNotTraversable: return "goal not traversable";
     case PlanStatus::kDisconnected: return "disconnected";
     case PlanStatus::kDeadlineExceeded: return "deadline exceeded";
+    case PlanStatus::kNoMap: return "no map";
   }
   return "unknown";
 }

@@ -34,9 +34,11 @@ enum class PlanStatus {
   kGoalNotTraversable,
   kDisconnected,      // no walkable route joins start and goal in this map version
   kDeadlineExceeded,
+  kNoMap,  // the map version has no roadmap to plan on (the daemon says so; Plan never does)
 };
 
-// "ok", "start not traversable", "goal not traversable", "disconnected", "deadline exceeded".
+// "ok", "start not traversable", "goal not traversable", "disconnected", "deadline exceeded",
+// "no map".
 const char* PlanStatusName(PlanStatus status);
 
 struct PlannedPath {

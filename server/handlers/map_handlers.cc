@@ -1,5 +1,6 @@
 #include "server/handlers/map_handlers.h"
 
+#include "api/event_convert.h"
 #include "api/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
@@ -13,22 +14,9 @@ bool IsTerminal(core::SessionState state) {
          state == core::SessionState::kDisconnected || state == core::SessionState::kRolledBack;
 }
 
-void ToProto(const MergeProgressEvent& e, v1::MergeProgress* out) {
-  out->set_session_id(e.session_id);
-  out->set_merge_stage(api::ToProto(e.stage));
-  out->set_fraction(e.fraction);
-  out->set_state(api::ToProto(e.state));
-  out->set_reason(e.reason);
-  out->set_keyframes_done(e.keyframes_done);
-  out->set_candidates(e.candidates);
-  out->set_inter_session_edges(e.inter_session_edges);
-  out->set_map_version(e.map_version);
-  out->set_done(e.done);
-}
-
 // The final event of a session whose merge ended before anyone watched (e.g. before a restart).
-MergeProgressEvent FinalEventFromStore(const core::SessionSummary& s) {
-  MergeProgressEvent e;
+MergeProgress FinalEventFromStore(const core::SessionSummary& s) {
+  MergeProgress e;
   e.session_id = s.id;
   e.stage = core::merge::MergeStage::kDone;
   e.fraction = 1;
@@ -59,7 +47,7 @@ grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
   if (grpc::Status s = SessionIdOfRequest(request.id(), "id", &id); !s.ok()) return s;
   core::StatusOr<core::SessionSummary> summary = ctx.store->GetSessionSummary(id);
   if (!summary.ok()) return ToGrpcStatus(summary.status());
-  MergeProgressEvent event;
+  MergeProgress event;
   int64_t seq = 0;
   ProgressBoard& board = ctx.merges->board();
   if (!board.Latest(id, &event, &seq)) {
@@ -72,7 +60,7 @@ grpc::Status HandleWatchSession(ServiceContext& ctx, grpc::ServerContext* rpc,
   }
   v1::MergeProgress message;
   while (true) {
-    ToProto(event, &message);
+    api::ToProto(event, &message);
     if (!writer->Write(message) || event.done) return grpc::Status::OK;
     while (!board.WaitNewer(id, seq, std::chrono::milliseconds(200), &event, &seq)) {
       if (rpc->IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "watch cancelled");

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "api/navigation_convert.h"
 #include "core/planning/roadmap.h"
 #include "server/client_text.h"
 #include "server/map_view.h"
@@ -39,17 +40,6 @@ grpc::Status ValidatePlanRequest(const v1::PlanPathRequest& request) {
     default:
       return Invalid("a goal is required: goal_point or goal_label");
   }
-}
-
-v1::PlanStatus ToProto(planning::PlanStatus status) {
-  switch (status) {
-    case planning::PlanStatus::kOk: return v1::PLAN_STATUS_OK;
-    case planning::PlanStatus::kStartNotTraversable: return v1::PLAN_STATUS_START_NOT_TRAVERSABLE;
-    case planning::PlanStatus::kGoalNotTraversable: return v1::PLAN_STATUS_GOAL_NOT_TRAVERSABLE;
-    case planning::PlanStatus::kDisconnected: return v1::PLAN_STATUS_DISCONNECTED;
-    case planning::PlanStatus::kDeadlineExceeded: return v1::PLAN_STATUS_DEADLINE_EXCEEDED;
-  }
-  return v1::PLAN_STATUS_UNSPECIFIED;
 }
 
 std::string Join(const std::vector<std::string>& items) {
@@ -105,7 +95,7 @@ constexpr double kSnapRadius = 0.3;  // metres
 
 void FillPath(const MapSnapshot& snap, const planning::PlannedPath& path,
               v1::PlanPathResponse* response) {
-  response->set_status(ToProto(path.status));
+  response->set_status(api::ToProto(path.status));
   response->set_message(path.message);
   response->set_length(path.length);
   std::vector<Eigen::Vector2d> xy;
@@ -132,7 +122,7 @@ grpc::Status HandlePlanPath(ServiceContext& ctx, grpc::ServerContext* rpc,
   }
   response->set_version(snap->version);
   if (!snap->roadmap) {
-    response->set_status(v1::PLAN_STATUS_NO_MAP);
+    response->set_status(api::ToProto(planning::PlanStatus::kNoMap));
     response->set_message("map version " + std::to_string(snap->version) +
                           " has no roadmap (no traversable terrain was built)");
     return grpc::Status::OK;

@@ -31,7 +31,7 @@ void ToProto(const core::MapVersionInfo& in, v1::MapVersion* out) {
 // Tells watchers of the rolled-back sessions that their merge is undone.
 void PublishRolledBack(ServiceContext& ctx, const core::RollbackResult& result) {
   for (const std::string& id : result.rolled_back_sessions) {
-    MergeProgressEvent e;
+    MergeProgress e;
     e.session_id = id;
     e.stage = core::merge::MergeStage::kDone;
     e.fraction = 1;

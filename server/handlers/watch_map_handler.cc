@@ -1,6 +1,6 @@
 #include <chrono>
 
-#include "api/navigation_convert.h"
+#include "api/event_convert.h"
 #include "server/handlers/navigation_handlers.h"
 #include "server/map_view.h"
 
@@ -9,16 +9,6 @@ namespace {
 
 // How often a waiting watch checks for cancellation and shutdown.
 constexpr std::chrono::milliseconds kPollInterval(200);
-
-void ToProto(const MapEvent& e, v1::MapEvent* out) {
-  out->set_sequence(e.sequence);
-  out->set_version(e.version);
-  out->set_event_kind(api::ToProto(e.kind));
-  out->set_session_id(e.session_id);
-  for (const auto& [min, max] : e.changed_regions) {
-    *out->add_changed_regions() = api::ToRegionProto(min, max);
-  }
-}
 
 // The "current" event a watch from sequence 0 starts with: the head version as it is now.
 MapEvent CurrentEvent(const MapView& view) {
@@ -42,7 +32,7 @@ grpc::Status HandleWatchMap(ServiceContext& ctx, grpc::ServerContext* rpc,
   v1::MapEvent message;
   if (after == 0) {
     const MapEvent current = CurrentEvent(view);
-    ToProto(current, &message);
+    api::ToProto(current, &message);
     if (!writer->Write(message)) return grpc::Status::OK;
     after = current.sequence;
   }
@@ -54,7 +44,7 @@ grpc::Status HandleWatchMap(ServiceContext& ctx, grpc::ServerContext* rpc,
     }
     if (!event) continue;
     message.Clear();
-    ToProto(*event, &message);
+    api::ToProto(*event, &message);
     if (!writer->Write(message)) return grpc::Status::OK;  // the client has gone
     after = event->sequence;
   }

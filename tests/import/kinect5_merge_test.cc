@@ -284,7 +284,7 @@ TEST(Kinect5Merge, TwoImportedSessionsMergeAsPoseTxtSaysAndAPathIsPlannedOnTheir
   EXPECT_LT((*goal - ahead1.head<2>()).norm(), 1.5) << "the first camera's floor is missing";
   auto plan = navigation.Plan(camera4, *goal);
   ASSERT_TRUE(plan.ok()) << plan.status().ToString();
-  std::printf("kinect5 plan: %s, %.2f m, %zu waypoints%s%s\n", client::PlanStatusName(plan->status),
+  std::printf("kinect5 plan: %s, %.2f m, %zu waypoints%s%s\n", client::PlanStatusProtoName(plan->status),
               plan->length, plan->waypoints.size(), plan->message.empty() ? "" : ": ",
               plan->message.c_str());
   ASSERT_TRUE(plan->ok()) << plan->message;

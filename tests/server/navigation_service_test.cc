@@ -260,7 +260,7 @@ TEST_F(NavigationServiceTest, WatchStartsWithTheCurrentVersionThenStreamsEvents)
   EXPECT_EQ(events[1].sequence, events[0].sequence + 1);
   EXPECT_EQ(events[1].session_id, "session-4");
   ASSERT_EQ(events[1].changed_regions.size(), 1u);
-  EXPECT_EQ(events[1].changed_regions[0].max, Eigen::Vector2d(3, 4));
+  EXPECT_EQ(events[1].changed_regions[0].second, Eigen::Vector2d(3, 4));
 }
 
 TEST_F(NavigationServiceTest, WatchFromASequenceReplaysTheKeptEventsAfterIt) {
