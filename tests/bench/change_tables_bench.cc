@@ -17,7 +17,6 @@
 //                            [--surface-tolerance N]
 // --keep DIR keeps (and on later runs reuses) the simulated bundles in DIR/<scenario>.
 #include <Eigen/Geometry>
-#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -30,6 +29,7 @@
 #include "client/bundle/bundle.h"
 #include "core/change/body_carving.h"
 #include "core/change/change_detection.h"
+#include "core/common/stopwatch.h"
 #include "core/eval/change_metrics.h"
 #include "core/eval/map_metrics.h"
 #include "core/eval/point_index.h"
@@ -66,10 +66,6 @@ struct ScenarioData {
   double merge_seconds = 0, octree_seconds = 0;
 };
 
-double Since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // The worlds during each session (changes applied in order, as RunScenario does).
 core::StatusOr<std::vector<sim::World>> WorldsDuring(const sim::ScenarioSpec& spec) {
   auto world = sim::LoadWorldYaml(spec.world);
@@ -91,7 +87,7 @@ core::StatusOr<std::vector<sim::World>> WorldsDuring(const sim::ScenarioSpec& sp
 
 // Stores every session, computes features, trains a vocabulary and merges in order.
 core::Status Merge(ScenarioData* data, core::SessionStore& store) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const core::Stopwatch watch;
   std::vector<std::string> ids;
   for (auto& s : data->sessions) {
     auto put = store.PutSession(s.session, "digest-" + s.spec.name);
@@ -127,7 +123,7 @@ core::Status Merge(ScenarioData* data, core::SessionStore& store) {
       }
     }
   }
-  data->merge_seconds = Since(t0);
+  data->merge_seconds = watch.Seconds();
   return core::Status::Ok();
 }
 
@@ -156,7 +152,7 @@ void PrintPlacement(const ScenarioData& data) {
 }
 
 core::Status BuildOctrees(ScenarioData* data, bool ground_truth_poses) {
-  const auto t0 = std::chrono::steady_clock::now();
+  const core::Stopwatch watch;
   for (auto& s : data->sessions) {
     if (ground_truth_poses) s.merged = false;
     const auto& header = s.session.header;
@@ -177,7 +173,7 @@ core::Status BuildOctrees(ScenarioData* data, bool ground_truth_poses) {
     core::change::CarveWalkedVolume(**tree, walked, {});
     s.octree = std::move(*tree);
   }
-  data->octree_seconds = Since(t0);
+  data->octree_seconds = watch.Seconds();
   return core::Status::Ok();
 }
 
@@ -204,11 +200,11 @@ core::StatusOr<ScenarioData> Prepare(const std::string& name, uint64_t seed,
   auto worlds = WorldsDuring(*spec);
   if (!worlds.ok()) return worlds.status();
   if (!reuse || !std::filesystem::exists(out / "scenario.json")) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const core::Stopwatch watch;
     auto run = sim::RunScenario(*spec, seed, out);
     if (!run.ok()) return run.status();
     std::fprintf(stderr, "%s: simulated %zu sessions in %.0f s\n", name.c_str(),
-                 run->sessions.size(), Since(t0));
+                 run->sessions.size(), watch.Seconds());
   }
   ScenarioData data;
   data.name = name;

@@ -32,6 +32,7 @@
 #include "client/bundle/bundle.h"
 #include "client/exomap_client.h"
 #include "client/localization_client.h"
+#include "core/common/stopwatch.h"
 #include "core/io/tum.h"
 #include "core/localization/localizer.h"
 #include "core/merge/map_merger.h"
@@ -44,7 +45,6 @@ namespace {
 namespace fs = std::filesystem;
 using exomap::client::LocalizeAnswer;
 using exomap::client::LocalizeKeyframe;
-using Clock = std::chrono::steady_clock;
 
 using Walk = exomap::testing::SimulatedWalk;
 using exomap::testing::MapTruth;
@@ -163,9 +163,9 @@ Tally RunLocalize(exomap::client::LocalizationClient& client, const std::vector<
   t.name = name;
   for (const Query& q : queries) {
     const std::vector<LocalizeKeyframe> keyframes = KeyframesOf(q);
-    const auto start = Clock::now();
+    const exomap::core::Stopwatch watch;
     auto answer = client.Localize(keyframes, q.walk->header.camera);
-    t.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    t.ms.push_back(watch.Milliseconds());
     if (!answer.ok()) Die(answer.status().ToString());
     Score(*answer, q, truth, inside, &t);
   }
@@ -177,24 +177,24 @@ Tally RunTracking(exomap::client::LocalizationClient& client, const std::vector<
                   const MapTruth& truth) {
   Tally t;
   t.name = "TrackSession (kf >= 5)";
-  const auto start = Clock::now();
+  const exomap::core::Stopwatch since_start;
   int sent = 0;
   for (const Walk& walk : walks) {
     auto stream = client.Track(walk.header.camera);
     for (size_t i = 0; i < walk.header.vertices.size(); ++i) {
       auto k = exomap::client::QueryFromBundle(walk.dir, walk.header, walk.header.vertices[i].id);
       if (!k.ok()) Die(k.status().ToString());
-      const auto sent_at = Clock::now();
+      const exomap::core::Stopwatch since_sent;
       auto answer = stream->Send(*k);
       if (!answer.ok()) Die(answer.status().ToString());
       ++sent;
       if (i < 4) continue;
-      t.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - sent_at).count());
+      t.ms.push_back(since_sent.Milliseconds());
       Score(*answer, Query{&walk, {i}}, truth, true, &t);
     }
     if (auto s = stream->Finish(); !s.ok()) Die(s.ToString());
   }
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double seconds = since_start.Seconds();
   std::printf("TrackSession throughput: %d keyframes in %.1f s = %.2f keyframes/s\n", sent,
               seconds, sent / seconds);
   return t;
@@ -227,7 +227,7 @@ void RunBaseline(const std::string& store_path, const std::vector<Query>& querie
     if (!k.ok()) Die(k.status().ToString());
     exomap::core::localization::QueryKeyframe query;
     query.camera = w.header.camera;
-    const auto start = Clock::now();
+    const exomap::core::Stopwatch watch;
     cv::Mat buffer(1, static_cast<int>(k->color_png.size()), CV_8UC1, k->color_png.data());
     query.grey = cv::imdecode(buffer, cv::IMREAD_GRAYSCALE);
     int candidates = 0;
@@ -236,7 +236,7 @@ void RunBaseline(const std::string& store_path, const std::vector<Query>& querie
     as_the_merge.registrations_per_round = as_the_merge.top_k;  // every candidate, no early stop
     auto h = exomap::core::localization::HypothesesOf(query, 0, index, *head, **store,
                                                       as_the_merge, &candidates);
-    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    ms.push_back(watch.Milliseconds());
     if (!h.ok()) Die(h.status().ToString());
   }
   std::printf("%-24s %5zu queries  p50 %.0f ms  p99 %.0f ms\n", "baseline (in process)",
@@ -258,10 +258,10 @@ void RunDuringMerge(exomap::client::ExomapClient& client,
   std::thread uploader([&] {
     auto up = client.UploadBundle(bundle);
     if (!up.ok()) Die(up.status().ToString());
-    const auto start = Clock::now();
+    const exomap::core::Stopwatch watch;
     merging = true;
     auto done = client.WatchSession(up->session.id);
-    merge_s = std::chrono::duration<double>(Clock::now() - start).count();
+    merge_s = watch.Seconds();
     outcome = done.ok() ? exomap::core::SessionStateName(done->state) : done.status().ToString();
     merged = true;
   });
@@ -269,9 +269,9 @@ void RunDuringMerge(exomap::client::ExomapClient& client,
   for (size_t i = 0; !merged; i = (i + 1) % queries.size()) {
     const std::vector<LocalizeKeyframe> keyframes = KeyframesOf(queries[i]);
     const bool started_in_merge = merging;
-    const auto start = Clock::now();
+    const exomap::core::Stopwatch watch;
     auto answer = localizer.Localize(keyframes, queries[i].walk->header.camera);
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    const double ms = watch.Milliseconds();
     if (!answer.ok()) Die(answer.status().ToString());
     if (!started_in_merge || merged) continue;
     during.push_back(ms);

@@ -25,6 +25,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
+#include "core/common/stopwatch.h"
 #include "core/planning/cell_sampler.h"
 #include "core/planning/grid_astar.h"
 #include "core/planning/prm_builder.h"
@@ -38,8 +39,6 @@ using Clock = std::chrono::steady_clock;
 constexpr int kQueries = 1000;
 constexpr int kOmplQueries = 200;
 constexpr double kOmplSeconds = 1.0;
-
-double Ms(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 // CPU time of the calling thread: what a quiet machine would show as latency.
 double CpuMs() {
@@ -130,11 +129,11 @@ World& TheWorld() {
     if (!roadmap.ok()) std::abort();
     w->roadmap = std::move(roadmap).value();
     for (const Query& q : w->queries) {
-      const auto t0 = Clock::now();
+      const Stopwatch watch;
       const double c0 = CpuMs();
       w->optimum.push_back(w->astar->Plan(q.start, q.goal));
       w->astar_cpu_ms.push_back(CpuMs() - c0);
-      w->astar_ms.push_back(Ms(t0));
+      w->astar_ms.push_back(watch.Milliseconds());
     }
     return w;
   }();
@@ -171,12 +170,12 @@ void BM_RoadmapPlan(benchmark::State& state) {
   const int64_t milestones0 = w.roadmap->stats().milestones;
   for (auto _ : state) {
     for (size_t i = 0; i < w.queries.size(); ++i) {
-      const auto t0 = Clock::now();
+      const Stopwatch watch;
       const double c0 = CpuMs();
       const PlannedPath path = w.roadmap->Plan(w.queries[i].start, w.queries[i].goal,
                                                Clock::now() + std::chrono::seconds(1));
       cpu_ms.push_back(CpuMs() - c0);
-      ms.push_back(Ms(t0));
+      ms.push_back(watch.Milliseconds());
       if (!w.optimum[i].found) {
         unreachable_ms.push_back(ms.back());
         unreachable_cpu_ms.push_back(cpu_ms.back());
@@ -233,13 +232,13 @@ void BM_OmplPrmSolve(benchmark::State& state) {
   og::PRM prm(si);
   prm.setProblemDefinition(pdef);
   prm.setup();
-  const auto t_build = Clock::now();
+  const Stopwatch build_watch;
   prm.constructRoadmap(ob::plannerOrTerminationCondition(
       ob::timedPlannerTerminationCondition(options.roadmap_seconds),
       ob::PlannerTerminationCondition([&prm, &options] {
         return prm.milestoneCount() >= static_cast<unsigned long>(options.max_milestones);
       })));
-  const double build_s = Ms(t_build) / 1000;
+  const double build_s = build_watch.Seconds();
   const int64_t milestones0 = prm.milestoneCount();
   std::vector<double> ms, cpu_ms, unreachable_ms;
   int exact = 0;
@@ -258,11 +257,11 @@ void BM_OmplPrmSolve(benchmark::State& state) {
       pdef->clearSolutionPaths();
       prm.clearQuery();
       pdef->setStartAndGoalStates(start, goal);
-      const auto t0 = Clock::now();
+      const Stopwatch watch;
       const double c0 = CpuMs();
       const ob::PlannerStatus status = prm.solve(ob::timedPlannerTerminationCondition(kOmplSeconds));
       cpu_ms.push_back(CpuMs() - c0);
-      const double t = Ms(t0);
+      const double t = watch.Milliseconds();
       ms.push_back(t);
       if (status == ob::PlannerStatus::EXACT_SOLUTION) ++exact;
       if (!w.optimum[i].found) unreachable_ms.push_back(t);
