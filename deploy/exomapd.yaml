@@ -120,13 +120,16 @@ workers: 0
 # TLS with gRPC's own credentials, PEM files (docs/operations.md, "Security", shows how to
 # make them). cert and key go together; without them exomapd serves plaintext. Any listen
 # address other than loopback (127.0.0.0/8, ::1, localhost) is refused unless both tls and
-# auth.tokens_file are set. Read at start; changing them needs a restart.
+# auth.tokens_file are set. The paths are read at start; the files behind them are read
+# again every reload_seconds (default 60), so a renewed certificate, key or CA serves new
+# connections without a restart (replace the files, key first, e.g. with mv).
 # tls:
 #   cert: /etc/exomap/server.pem    # server certificate chain (subjectAltName = the address
 #                                   # clients connect to)
 #   key: /etc/exomap/server.key     # its private key
 #   client_ca: /etc/exomap/ca.pem   # optional: clients must present a certificate signed by
 #                                   # this CA (else the handshake fails)
+#   reload_seconds: 60              # how often the three files are read again
 
 # Roles. tokens_file holds one "ROLE NAME SHA256HEX" line per token (ROLE controller,
 # uploader or admin; NAME for the audit log; the token's SHA-256, not the token), or

@@ -68,7 +68,18 @@ core::Status ReadPaths(const YAML::Node& node, const std::string& section,
 }
 
 core::Status ReadTls(const YAML::Node& node, TlsConfig* tls) {
-  return ReadPaths(node, "tls",
+  if (!node.IsMap()) return core::InvalidArgument("key 'tls' must be a mapping");
+  YAML::Node paths;  // the path keys, read as ReadPaths reads them
+  for (const auto& item : node) {
+    const std::string key = item.first.as<std::string>();
+    if (key == "reload_seconds") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, "tls." + key, &tls->reload_seconds));
+    } else {
+      paths[key] = item.second;
+    }
+  }
+  if (paths.size() == 0) return core::Status::Ok();
+  return ReadPaths(paths, "tls",
                    {{"cert", &tls->cert}, {"key", &tls->key}, {"client_ca", &tls->client_ca}});
 }
 
@@ -253,6 +264,9 @@ core::Status ValidateConfig(const ServerConfig& config) {
   }
   if (config.blob_cache_bytes < 0) return core::InvalidArgument("blob_cache_bytes must be >= 0");
   if (config.map_cache_bytes < 0) return core::InvalidArgument("map_cache_bytes must be >= 0");
+  if (config.tls.reload_seconds < 1 || config.tls.reload_seconds > 86400) {
+    return core::InvalidArgument("tls.reload_seconds must be between 1 and 86400");
+  }
   if (config.auth.audit_log_max_bytes < 0 || config.auth.audit_log_keep < 0 ||
       config.auth.audit_log_keep > 100) {
     return core::InvalidArgument(

@@ -16,6 +16,9 @@ struct TlsConfig {
   std::string cert;       // server certificate chain
   std::string key;        // its private key
   std::string client_ca;  // when set, clients must present a certificate signed by it
+  // The three files are read again this often; a changed certificate or CA serves new
+  // connections from then on (renewal without restart).
+  int reload_seconds = 60;
   bool enabled() const { return !cert.empty() || !key.empty(); }
 };
 

@@ -2,6 +2,9 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/security/tls_certificate_provider.h>
+#include <grpcpp/security/tls_credentials_options.h>
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
@@ -73,21 +76,24 @@ core::StatusOr<std::string> ReadPem(const std::string& key, const std::string& p
 }
 
 // gRPC's TLS credentials for `tls`; client certificates are required and verified against
-// tls.client_ca when it is set.
+// tls.client_ca when it is set. gRPC's file watcher reads the files again every
+// tls.reload_seconds, so a renewed certificate serves new connections without a restart;
+// they are read once here first, so that a missing file stops the start with its name.
 core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> TlsCredentials(const TlsConfig& tls) {
-  core::StatusOr<std::string> cert = ReadPem("tls.cert", tls.cert);
-  if (!cert.ok()) return cert.status();
-  core::StatusOr<std::string> key = ReadPem("tls.key", tls.key);
-  if (!key.ok()) return key.status();
-  grpc::SslServerCredentialsOptions options(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
-  if (!tls.client_ca.empty()) {
-    core::StatusOr<std::string> ca = ReadPem("tls.client_ca", tls.client_ca);
-    if (!ca.ok()) return ca.status();
-    options.pem_root_certs = *ca;
-    options.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  EXOMAP_RETURN_IF_ERROR(ReadPem("tls.cert", tls.cert).status());
+  EXOMAP_RETURN_IF_ERROR(ReadPem("tls.key", tls.key).status());
+  if (!tls.client_ca.empty()) EXOMAP_RETURN_IF_ERROR(ReadPem("tls.client_ca", tls.client_ca).status());
+  auto files = std::make_shared<grpc::experimental::FileWatcherCertificateProvider>(
+      tls.key, tls.cert, tls.client_ca, static_cast<unsigned int>(tls.reload_seconds));
+  grpc::experimental::TlsServerCredentialsOptions options(files);
+  options.watch_identity_key_cert_pairs();
+  if (tls.client_ca.empty()) {
+    options.set_cert_request_type(GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE);
+  } else {
+    options.watch_root_certs();
+    options.set_cert_request_type(GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
   }
-  options.pem_key_cert_pairs.push_back({*key, *cert});
-  return grpc::SslServerCredentials(options);
+  return grpc::experimental::TlsServerCredentials(options);
 }
 
 // The credentials of the listening port: TLS when tls.cert is set, else plaintext.

@@ -558,6 +558,47 @@ class SecurityTest(unittest.TestCase):
         finally:
             daemon.stop()
 
+    def test_a_renewed_server_certificate_is_served_without_a_restart(self):
+        """The certificate files are replaced by ones from another CA (a renewal with a new
+        issuer, so the change is visible to a client): within tls.reload_seconds new
+        connections get the new certificate, and the daemon never restarted."""
+        directory = os.path.join(self.tmp, "renewal")
+        old, new, live = (os.path.join(directory, d) for d in ("old", "new", "live"))
+        for d in (old, new, live):
+            os.makedirs(d)
+        make_certificates(old)
+        make_certificates(new)
+        for name in ("server.pem", "server.key"):
+            shutil.copy(os.path.join(old, name), os.path.join(live, name))
+        config = ("tls:\n  cert: %s/server.pem\n  key: %s/server.key\n  reload_seconds: 1\n"
+                  % (live, live))
+        daemon = Daemon(directory, config)
+        listing = self.by_path["/exomap.v1.AdminService/ListSessions"]
+
+        def code_with_ca(ca_dir):
+            credentials = grpc.ssl_channel_credentials(
+                root_certificates=read_file(os.path.join(ca_dir, "ca.pem")))
+            with grpc.secure_channel(daemon.address, credentials,
+                                     options=[("grpc.use_local_subchannel_pool", 1)]) as channel:
+                return call(channel, listing, timeout=3.0)
+
+        try:
+            self.assertEqual(code_with_ca(old), grpc.StatusCode.OK)
+            self.assertNotEqual(code_with_ca(new), grpc.StatusCode.OK)
+            pid = daemon.process.pid
+            for name in ("server.key", "server.pem"):
+                shutil.copy(os.path.join(new, name), os.path.join(live, name) + ".tmp")
+                os.replace(os.path.join(live, name) + ".tmp", os.path.join(live, name))
+            deadline = time.time() + 20
+            while code_with_ca(new) != grpc.StatusCode.OK and time.time() < deadline:
+                time.sleep(0.5)
+            self.assertEqual(code_with_ca(new), grpc.StatusCode.OK, daemon.stderr()[-2000:])
+            self.assertNotEqual(code_with_ca(old), grpc.StatusCode.OK)
+            self.assertIsNone(daemon.process.poll())
+            self.assertEqual(daemon.process.pid, pid)
+        finally:
+            daemon.stop()
+
     def test_client_certificates_are_required_and_cn_entries_give_roles(self):
         directory = os.path.join(self.tmp, "mtls")
         os.makedirs(directory)
