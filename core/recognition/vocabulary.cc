@@ -5,13 +5,18 @@
 #include <fstream>
 #include <iterator>
 
+#include "core/common/blob_header.h"
 #include "core/recognition/byte_io.h"
 
 namespace exomap::core::recognition {
 namespace {
 
-constexpr char kVocMagic[8] = {'E', 'X', 'O', 'V', 'O', 'C', 'A', 'B'};
-constexpr uint32_t kVocVersion = 1;
+// Version 2: a blob header ("EXVC"), then k, L, weighting, scoring, the counts and the
+// arrays. Version 1 (earlier releases): "EXOVOCAB", version 1, the same body and a CRC-32
+// trailer over all of it; still read.
+constexpr BlobFormat kVocabularyBlob{"exomap vocabulary", "EXVC", 2};
+constexpr std::string_view kVersionOneMagic = "EXOVOCAB";
+constexpr uint32_t kVersionOne = 1;
 constexpr uint32_t kWeightingTfIdf = 0;  // DBoW2's TF_IDF
 constexpr uint32_t kScoringL1 = 0;       // DBoW2's L1_NORM
 constexpr uint32_t kMaxNodes = 1u << 27;
@@ -186,8 +191,6 @@ std::string Vocabulary::Serialize() const {
   std::string out;
   out.reserve(64 + num_nodes() * (12 + kDescriptorBytes) + num_words() * 4);
   ByteWriter w(&out);
-  w.PutBytes(kVocMagic, sizeof(kVocMagic));
-  w.Put(kVocVersion);
   w.Put(static_cast<uint32_t>(k_));
   w.Put(static_cast<uint32_t>(levels_));
   w.Put(kWeightingTfIdf);
@@ -199,24 +202,35 @@ std::string Vocabulary::Serialize() const {
   PutArray(&w, node_word_);
   PutArray(&w, descriptors_);
   PutArray(&w, word_weight_);
-  AppendCrcTrailer(&out);
-  return out;
+  return WrapBlob(kVocabularyBlob, out);
 }
 
-StatusOr<Vocabulary> Vocabulary::Deserialize(std::string_view blob) {
+namespace {
+
+// The body of a version-1 or version-2 vocabulary blob, checked against its CRC.
+StatusOr<std::string_view> VocabularyBody(std::string_view blob) {
+  if (blob.substr(0, kVersionOneMagic.size()) != kVersionOneMagic) {
+    return UnwrapBlob(kVocabularyBlob, blob);
+  }
   std::string_view payload;
-  if (!CheckCrcTrailer(blob, &payload)) {
-    return DataLoss("vocabulary blob is truncated or its checksum does not match");
+  uint32_t version = 0;
+  if (!CheckCrcTrailer(blob, &payload) || payload.size() < kVersionOneMagic.size() + 4) {
+    return DataLoss("exomap vocabulary: CRC mismatch (version 1)");
   }
-  ByteReader r(payload);
-  char magic[8];
-  uint32_t version = 0, k = 0, levels = 0, weighting = 0, scoring = 0, nodes = 0, words = 0;
-  if (!r.GetBytes(magic, 8) || std::memcmp(magic, kVocMagic, 8) != 0) {
-    return DataLoss("not an exomap vocabulary (bad magic)");
+  std::memcpy(&version, payload.data() + kVersionOneMagic.size(), sizeof(version));
+  if (version != kVersionOne) {
+    return DataLoss("exomap vocabulary: unknown version " + std::to_string(version));
   }
-  if (!r.Get(&version) || version != kVocVersion) {
-    return DataLoss("exomap vocabulary has unsupported version " + std::to_string(version));
-  }
+  return payload.substr(kVersionOneMagic.size() + 4);
+}
+
+}  // namespace
+
+StatusOr<Vocabulary> Vocabulary::Deserialize(std::string_view blob) {
+  StatusOr<std::string_view> body = VocabularyBody(blob);
+  if (!body.ok()) return body.status();
+  ByteReader r(*body);
+  uint32_t k = 0, levels = 0, weighting = 0, scoring = 0, nodes = 0, words = 0;
   if (!r.Get(&k) || !r.Get(&levels) || !r.Get(&weighting) || !r.Get(&scoring) || !r.Get(&nodes) ||
       !r.Get(&words) || weighting != kWeightingTfIdf || scoring != kScoringL1 ||
       nodes > kMaxNodes || words >= nodes) {

@@ -62,9 +62,11 @@ class Vocabulary {
   // contain word w); a word in no image gets 0, as in DBoW2.
   Status SetIdfWeights(const std::vector<cv::Mat>& images_descriptors);
 
-  // Serialises to the exomap vocabulary format (magic, version, k, L, arrays, CRC-32).
+  // Serialises to the exomap vocabulary format: the common blob header ("EXVC", version 2,
+  // CRC-32), then k, L and the arrays.
   std::string Serialize() const;
-  // Parses Serialize's output; DataLoss when truncated, corrupt or not a valid tree.
+  // Parses Serialize's output, or an earlier release's version 1 ("EXOVOCAB"); DataLoss when
+  // truncated, corrupt or not a valid tree.
   static StatusOr<Vocabulary> Deserialize(std::string_view blob);
   // Writes Serialize() to a file.
   Status SaveToFile(const std::string& path) const;

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <numeric>
 
+#include "core/common/blob_header.h"
 #include "core/recognition/orb_features.h"
 #include "core/recognition/vocabulary_training.h"
 #include "tests/core/recognition/recognition_test_util.h"
@@ -135,6 +136,32 @@ TEST(VocabularyTest, CorruptVocabularyIsDataLoss) {
   EXPECT_EQ(Vocabulary::Deserialize(blob.substr(0, blob.size() / 2)).status().code(),
             StatusCode::kDataLoss);
   EXPECT_EQ(Vocabulary::Deserialize("EXOVOCAB").status().code(), StatusCode::kDataLoss);
+  std::string flipped_weight = blob;
+  flipped_weight[blob.size() - 2] ^= 1;
+  const Status status = Vocabulary::Deserialize(flipped_weight).status();
+  EXPECT_EQ(status.code(), StatusCode::kDataLoss);
+  EXPECT_NE(status.message().find("exomap vocabulary: CRC mismatch"), std::string::npos)
+      << status.message();
+}
+
+TEST(VocabularyTest, VocabularyStoredByAnEarlierReleaseReadsTheSame) {
+  StatusOr<VocabularyTrainingResult> r = TrainVocabulary(TrainingDescriptors(), SmallOptions());
+  ASSERT_TRUE(r.ok());
+  const std::string blob = r->vocabulary.Serialize();
+  // Version 1: "EXOVOCAB", version 1, then the same body (k, L, weighting, scoring, counts,
+  // arrays) that version 2 puts behind its 20-byte header, then a CRC-32 of all of that.
+  const uint32_t one = 1;
+  std::string old = "EXOVOCAB" + std::string(reinterpret_cast<const char*>(&one), 4) +
+                    blob.substr(20);
+  const uint32_t crc = Crc32(old);
+  old.append(reinterpret_cast<const char*>(&crc), 4);
+  StatusOr<Vocabulary> back = Vocabulary::Deserialize(old);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->Serialize(), blob);
+  EXPECT_EQ(*back->Transform(TrainingDescriptors()[1]),
+            *r->vocabulary.Transform(TrainingDescriptors()[1]));
+  old[40] ^= 1;
+  EXPECT_EQ(Vocabulary::Deserialize(old).status().code(), StatusCode::kDataLoss);
 }
 
 // root -> {a, b}, a -> {leaf 0, leaf 1}, b is leaf 2: a tree built by hand.
