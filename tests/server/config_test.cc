@@ -90,6 +90,19 @@ TEST(ConfigTest, AuditLogRotationKeysAreReadAndChecked) {
               HasSubstr("unknown key 'auth.audit_log_rotate'"));
 }
 
+TEST(ConfigTest, TlsReloadSecondsIsReadWithThePathsAndChecked) {
+  ServerConfig config;
+  EXPECT_EQ(config.tls.reload_seconds, 60);
+  ASSERT_TRUE(LoadConfigFile(WriteTemp("tls", "tls:\n  cert: /c.pem\n  key: /k.pem\n"
+                                              "  reload_seconds: 5\n"),
+                             &config)
+                  .ok());
+  EXPECT_EQ(config.tls.cert, "/c.pem");
+  EXPECT_EQ(config.tls.reload_seconds, 5);
+  config.tls.reload_seconds = 0;
+  EXPECT_THAT(ValidateConfig(config).message(), HasSubstr("tls.reload_seconds"));
+}
+
 TEST(ConfigTest, MovedSessionMapsAreCastUnlessTheConfigSaysResample) {
   ServerConfig config;
   EXPECT_EQ(config.moved_session_maps, "cast");
