@@ -74,4 +74,16 @@ StatusOr<std::string_view> UnwrapBlob(const BlobFormat& format, std::string_view
   return payload;
 }
 
+StatusOr<std::string_view> BlobBody(const BlobFormat& format, std::string_view blob,
+                                    uint32_t headerless_version, HeaderlessLayout layout) {
+  if (BlobVersion(format, blob) != headerless_version) return UnwrapBlob(format, blob);
+  if (layout == HeaderlessLayout::kNoChecksum) return blob.substr(8);
+  const size_t checked = blob.size() - sizeof(uint32_t);  // BlobVersion saw 8 bytes at least
+  if (checked < 8 || Read<uint32_t>(blob, checked) != Crc32(blob.substr(0, checked))) {
+    return DataLoss(std::string(format.kind) + ": CRC mismatch (version " +
+                    std::to_string(headerless_version) + ")");
+  }
+  return blob.substr(8, checked - 8);
+}
+
 }  // namespace exomap::core

@@ -37,4 +37,14 @@ std::optional<uint32_t> BlobVersion(const BlobFormat& format, std::string_view b
 // and what is wrong: truncated, bad magic, unknown version, size or CRC mismatch.
 StatusOr<std::string_view> UnwrapBlob(const BlobFormat& format, std::string_view blob);
 
+// How a format's blobs were laid out before this header: magic, uint32 version, the body and,
+// with kCrc32Trailer, a CRC-32 of all of that.
+enum class HeaderlessLayout { kNoChecksum, kCrc32Trailer };
+
+// The body of `blob`: UnwrapBlob's payload, or, when the blob says `headerless_version`, its
+// bytes after magic and version in the older `layout` (CRC-checked with kCrc32Trailer:
+// DataLoss "<kind>: CRC mismatch (version N)"). The caller parses the body as before.
+StatusOr<std::string_view> BlobBody(const BlobFormat& format, std::string_view blob,
+                                    uint32_t headerless_version, HeaderlessLayout layout);
+
 }  // namespace exomap::core

@@ -80,18 +80,10 @@ std::string SerializeSubmap(const SessionSubmap& submap) {
 }
 
 StatusOr<SessionSubmap> DeserializeSubmap(std::string_view bytes) {
-  std::string_view body;
-  if (BlobVersion(kSubmapBlob, bytes) == kTrailerFormat) {
-    if (!recognition::CheckCrcTrailer(bytes, &body) || body.size() < 8) {
-      return DataLoss("submap: CRC mismatch (format 1)");
-    }
-    body = body.substr(8);
-  } else {
-    StatusOr<std::string_view> payload = UnwrapBlob(kSubmapBlob, bytes);
-    if (!payload.ok()) return payload.status();
-    body = *payload;
-  }
-  ByteReader in(body);
+  StatusOr<std::string_view> body =
+      BlobBody(kSubmapBlob, bytes, kTrailerFormat, HeaderlessLayout::kCrc32Trailer);
+  if (!body.ok()) return body.status();
+  ByteReader in(*body);
   uint64_t count = 0;
   if (!in.Get(&count)) return DataLoss("submap: pose count is cut short");
   if (count > in.remaining() / (sizeof(int64_t) + 7 * sizeof(double))) {

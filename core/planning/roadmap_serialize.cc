@@ -70,15 +70,10 @@ StatusOr<std::unique_ptr<Roadmap>> Roadmap::Deserialize(std::string_view bytes,
                                                         const terrain::ElevationMap* elevation,
                                                         const PlannerOptions& options) {
   const Stopwatch watch;
-  std::string_view body;
-  if (BlobVersion(kRoadmapBlob, bytes) == kHeaderlessFormat) {
-    body = bytes.substr(8);
-  } else {
-    StatusOr<std::string_view> payload = UnwrapBlob(kRoadmapBlob, bytes);
-    if (!payload.ok()) return payload.status();
-    body = *payload;
-  }
-  Reader in(body);
+  StatusOr<std::string_view> body =
+      BlobBody(kRoadmapBlob, bytes, kHeaderlessFormat, HeaderlessLayout::kNoChecksum);
+  if (!body.ok()) return body.status();
+  Reader in(*body);
   terrain::GridGeometry g;
   int32_t width = 0, height = 0;
   double footprint_x = 0, footprint_y = 0;

@@ -64,16 +64,10 @@ std::string SerializeBowVector(const BowVector& v) {
 }
 
 StatusOr<BowVector> DeserializeBowVector(std::string_view blob) {
-  std::string_view body;
-  if (BlobVersion(kBowBlob, blob) == kTrailerVersion) {
-    if (!CheckCrcTrailer(blob, &body)) return DataLoss("BoW vector blob: CRC mismatch (version 1)");
-    body = body.substr(8);
-  } else {
-    StatusOr<std::string_view> payload = UnwrapBlob(kBowBlob, blob);
-    if (!payload.ok()) return payload.status();
-    body = *payload;
-  }
-  ByteReader r(body);
+  StatusOr<std::string_view> body =
+      BlobBody(kBowBlob, blob, kTrailerVersion, HeaderlessLayout::kCrc32Trailer);
+  if (!body.ok()) return body.status();
+  ByteReader r(*body);
   uint32_t n = 0;
   if (!r.Get(&n) || r.remaining() != static_cast<size_t>(n) * 8) {
     return DataLoss("BoW vector blob has an inconsistent size");

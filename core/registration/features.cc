@@ -14,7 +14,6 @@ namespace {
 // then the same body, without size or CRC; still read.
 constexpr BlobFormat kFeatureBlob{"SIFT feature blob", "EXSF", 2};
 constexpr uint32_t kHeaderlessVersion = 1;
-constexpr size_t kHeaderlessBytes = 8;  // magic and version before a version-1 body
 constexpr int kDescriptorLength = 128;
 constexpr size_t kBodyHeaderBytes = 16;  // width, height, count, descriptor length
 constexpr size_t kKeypointBytes = 24 + kDescriptorLength;
@@ -124,14 +123,10 @@ std::string SerializeFeatures(const ImageFeatures& features) {
 }
 
 StatusOr<ImageFeatures> DeserializeFeatures(const std::string& bytes) {
-  std::string_view body;
-  if (BlobVersion(kFeatureBlob, bytes) == kHeaderlessVersion) {
-    body = std::string_view(bytes).substr(kHeaderlessBytes);
-  } else {
-    StatusOr<std::string_view> payload = UnwrapBlob(kFeatureBlob, bytes);
-    if (!payload.ok()) return payload.status();
-    body = *payload;
-  }
+  StatusOr<std::string_view> checked =
+      BlobBody(kFeatureBlob, bytes, kHeaderlessVersion, HeaderlessLayout::kNoChecksum);
+  if (!checked.ok()) return checked.status();
+  const std::string_view body = *checked;
   if (body.size() < kBodyHeaderBytes) return DataLoss("SIFT feature blob: truncated header");
   const char* p = body.data();
   if (GetU32(p + 12) != kDescriptorLength) {

@@ -62,21 +62,10 @@ std::string SerializeElevationMap(const ElevationMap& map) {
   return WrapBlob(kElevationBlob, bytes);
 }
 
-namespace {
-
-// The body of a version-1 or version-2 blob, checked against its CRC.
-core::StatusOr<std::string_view> ElevationBody(std::string_view bytes) {
-  if (BlobVersion(kElevationBlob, bytes) != kTrailerVersion) return UnwrapBlob(kElevationBlob, bytes);
-  std::string_view payload;
-  if (!recognition::CheckCrcTrailer(bytes, &payload) || payload.size() < 8)
-    return core::DataLoss("elevation map: CRC mismatch (version 1)");
-  return payload.substr(8);
-}
-
-}  // namespace
 
 core::StatusOr<ElevationMap> DeserializeElevationMap(std::string_view bytes) {
-  core::StatusOr<std::string_view> body = ElevationBody(bytes);
+  core::StatusOr<std::string_view> body =
+      BlobBody(kElevationBlob, bytes, kTrailerVersion, HeaderlessLayout::kCrc32Trailer);
   if (!body.ok()) return body.status();
   ByteReader in(*body);
   ElevationMap map;

@@ -60,6 +60,47 @@ TEST(BlobHeader, SaysWhatIsWrong) {
   EXPECT_NE(DataLossMessage(flipped_payload).find("CRC mismatch"), std::string::npos);
 }
 
+// "EXTB", uint32 `version`, `body` and, when `trailer`, a CRC-32 of all of that: the layout
+// formats had before the common header.
+std::string HeaderlessBlob(uint32_t version, std::string_view body, bool trailer) {
+  std::string out = "EXTB";
+  out.append(reinterpret_cast<const char*>(&version), 4);
+  out.append(body);
+  const uint32_t crc = Crc32(out);
+  if (trailer) out.append(reinterpret_cast<const char*>(&crc), 4);
+  return out;
+}
+
+TEST(BlobHeader, BodyIsThePayloadOrTheOlderLayoutsBody) {
+  StatusOr<std::string_view> current =
+      BlobBody(kTest, WrapBlob(kTest, "body"), 1, HeaderlessLayout::kCrc32Trailer);
+  ASSERT_TRUE(current.ok()) << current.status().message();
+  EXPECT_EQ(*current, "body");
+  const std::string plain = HeaderlessBlob(1, "body", false);
+  StatusOr<std::string_view> old = BlobBody(kTest, plain, 1, HeaderlessLayout::kNoChecksum);
+  ASSERT_TRUE(old.ok());
+  EXPECT_EQ(*old, "body");
+  const std::string checked = HeaderlessBlob(1, "body", true);
+  old = BlobBody(kTest, checked, 1, HeaderlessLayout::kCrc32Trailer);
+  ASSERT_TRUE(old.ok());
+  EXPECT_EQ(*old, "body");
+}
+
+TEST(BlobHeader, OlderLayoutWithAFlippedByteIsDataLoss) {
+  std::string checked = HeaderlessBlob(1, "body", true);
+  checked[9] ^= 0x02;
+  const Status status = BlobBody(kTest, checked, 1, HeaderlessLayout::kCrc32Trailer).status();
+  EXPECT_EQ(status.code(), StatusCode::kDataLoss);
+  EXPECT_NE(status.message().find("test blob: CRC mismatch (version 1)"), std::string::npos);
+  // A version that is neither the current one nor the older one is unknown.
+  EXPECT_NE(BlobBody(kTest, HeaderlessBlob(2, "a body of twenty bytes", true), 1,
+                     HeaderlessLayout::kCrc32Trailer)
+                .status()
+                .message()
+                .find("unknown version 2"),
+            std::string::npos);
+}
+
 TEST(BlobHeader, VersionOfAnotherFormatIsUnknown) {
   const std::string blob = WrapBlob(kTest, "x");
   EXPECT_FALSE(BlobVersion({"other", "EXOT", 3}, blob).has_value());
