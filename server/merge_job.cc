@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
 #include <exception>
+#include <thread>
 
 #include "core/common/stopwatch.h"
 #include "server/client_text.h"
@@ -16,6 +18,13 @@ namespace merge = core::merge;
 namespace pipeline = core::pipeline;
 
 using merge::MergeStage;
+
+// Whether a failed store call may succeed when tried again: the database busy with another
+// writer, or the disk full.
+bool MayPass(const core::Status& status) {
+  return status.code() == core::StatusCode::kUnavailable ||
+         status.code() == core::StatusCode::kResourceExhausted;
+}
 
 MergeProgress Event(const std::string& id, MergeStage stage, double fraction) {
   MergeProgress e;
@@ -106,11 +115,29 @@ bool MergeJob::Commit(const std::string& session_id, pipeline::MergeOutcome& out
                       ProgressBoard& board, double* seconds) {
   const core::Stopwatch watch;
   const merge::MergeResult& result = outcome.result;
-  core::Status committed =
-      maps_->CommitVersion(result.state, session_id, result.session_state, result.session_reason,
-                           pipeline::LayerBlobs(outcome.layers));
+  const std::map<std::string, std::string> blobs = pipeline::LayerBlobs(outcome.layers);
+  auto commit = [&] {
+    return maps_->CommitVersion(result.state, session_id, result.session_state,
+                                result.session_reason, blobs);
+  };
+  core::Status committed = commit();
+  size_t attempts = 1;
+  for (double wait : commit_retry_.waits_seconds) {
+    if (committed.ok() || !MayPass(committed)) break;
+    spdlog::warn("session {}: commit failed ({}); trying again in {:.1f} s", session_id,
+                 committed.message(), wait);
+    std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+    committed = commit();
+    ++attempts;
+  }
   if (!committed.ok()) {
-    Reject(session_id, "cannot commit: " + committed.message(), board);
+    const bool may_pass = MayPass(committed);
+    Reject(session_id,
+           may_pass ? fmt::format("cannot commit after {} attempts, for a cause that may pass "
+                                  "(free disk space, or stop the other writer, then remerge): {}",
+                                  attempts, committed.message())
+                    : "cannot commit: " + committed.message(),
+           board, may_pass);
     return false;
   }
   *seconds = watch.Seconds();

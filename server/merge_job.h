@@ -20,6 +20,12 @@ namespace exomap::server {
 
 using core::pipeline::RetrainResult;
 
+// How a commit that failed for a cause that may pass (the store busy with another writer,
+// the disk full) is tried again before the session is rejected: once after each wait.
+struct CommitRetry {
+  std::vector<double> waits_seconds = {0.5, 2.0, 5.0};
+};
+
 class MergeJob {
  public:
   // Loads the head map state, the stored vocabulary and the head's layers
@@ -50,6 +56,9 @@ class MergeJob {
     retry_options_ = options;
     requeue_ = std::move(requeue);
   }
+
+  // Replaces the default CommitRetry (tests use no waits).
+  void set_commit_retry(CommitRetry retry) { commit_retry_ = std::move(retry); }
 
   // Where each committed merge publishes its snapshot (and rollback reloads land); may stay
   // null (tests of the job alone).
@@ -82,7 +91,9 @@ class MergeJob {
   // Puts back to received and requeues the rejected sessions core picks after `merged_session`
   // merged (MergePipeline::SessionsToRetry).
   void RetrySessionsNear(const std::string& merged_session);
-  // Commits an accepted outcome and makes it the head; false (after rejecting) on failure.
+  // Commits an accepted outcome and makes it the head, trying again (CommitRetry) while the
+  // store fails for a cause that may pass; false (after rejecting) on failure. A session
+  // rejected for such a cause is marked as one a retry may help.
   bool Commit(const std::string& session_id, core::pipeline::MergeOutcome& outcome,
               ProgressBoard& board, double* seconds);
 
@@ -92,6 +103,7 @@ class MergeJob {
   MapView* map_view_ = nullptr;
   core::pipeline::RetryOptions retry_options_;
   std::function<void(const std::string&)> requeue_;
+  CommitRetry commit_retry_;
 };
 
 }  // namespace exomap::server

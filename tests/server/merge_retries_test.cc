@@ -134,5 +134,114 @@ TEST(MergeRetriesTest, AWalkRefusedForWhatItHoldsIsNotRetriedByItself) {
   EXPECT_TRUE(requeued.empty()) << "the broken walk was handed back: " << requeued.front();
 }
 
+// The real store, whose next `failures` commits fail with `code` before reaching it, as a
+// store that is busy with another writer or a full disk would fail them.
+class FailingCommits final : public core::MapStore {
+ public:
+  FailingCommits(core::MapStore* store, int failures, core::StatusCode code)
+      : store_(store), failures_(failures), code_(code) {}
+  int commits_tried = 0;
+
+  core::Status CommitVersion(const core::MapState& state, const std::string& session,
+                             SessionState session_state, const std::string& reason,
+                             const std::map<std::string, std::string>& blobs) override {
+    ++commits_tried;
+    if (failures_-- > 0) return core::Status(code_, "database is locked (injected)");
+    return store_->CommitVersion(state, session, session_state, reason, blobs);
+  }
+  core::StatusOr<core::MapState> LoadHead() override { return store_->LoadHead(); }
+  core::StatusOr<core::MapState> LoadVersion(int64_t v) override { return store_->LoadVersion(v); }
+  core::StatusOr<int64_t> NextVersionNumber() override { return store_->NextVersionNumber(); }
+  core::StatusOr<std::string> GetVersionBlob(int64_t v, const std::string& name) override {
+    return store_->GetVersionBlob(v, name);
+  }
+  core::StatusOr<core::RollbackResult> Rollback(int64_t v) override { return store_->Rollback(v); }
+  core::StatusOr<std::vector<core::MapVersionInfo>> ListVersions() override {
+    return store_->ListVersions();
+  }
+  core::Status ReplaceVocabulary(const std::string& name, const std::string& vocabulary,
+                                 const std::vector<core::KeyframeBowBlob>& bows) override {
+    return store_->ReplaceVocabulary(name, vocabulary, bows);
+  }
+  core::StatusOr<std::string> GetMapBlob(const std::string& name) override {
+    return store_->GetMapBlob(name);
+  }
+  core::Status PutMapBlob(const std::string& name, const std::string& bytes) override {
+    return store_->PutMapBlob(name, bytes);
+  }
+
+ private:
+  core::MapStore* store_;
+  int failures_;
+  core::StatusCode code_;
+};
+
+std::unique_ptr<MergeJob> JobOn(mt::TempStore& st, core::MapStore* maps) {
+  core::merge::MergeOptions options;
+  options.workers = 2;
+  options.features.workers = 2;
+  auto job = MergeJob::Create(st.store.get(), maps, options);
+  EXPECT_TRUE(job.ok()) << job.status().ToString();
+  if (!job.ok()) return nullptr;
+  (*job)->set_commit_retry({{0.0, 0.0}});
+  return std::move(job).value();
+}
+
+TEST(MergeCommitTest, ACommitThatFailsForAPassingCauseIsTriedAgainAndMerges) {
+  auto store = mt::OpenTempStore("merge_commit_busy");
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  mt::TempStore& st = **store;
+  const std::vector<std::string> walks = StoreLabWalks(st, 1, 61);
+  ASSERT_EQ(walks.size(), 1u);
+  FailingCommits busy(st.store.get(), 2, core::StatusCode::kUnavailable);
+  std::unique_ptr<MergeJob> job = JobOn(st, &busy);
+  ASSERT_NE(job, nullptr);
+  ProgressBoard board;
+  const std::atomic<bool> not_cancelled{false};
+  job->Run(walks[0], board, not_cancelled);
+  EXPECT_EQ(busy.commits_tried, 3);
+  EXPECT_EQ(StateOf(st, walks[0]), SessionState::kMerged);
+  auto head = st.store->LoadHead();
+  ASSERT_TRUE(head.ok());
+  EXPECT_EQ(head->version, 1);
+}
+
+TEST(MergeCommitTest, ACommitThatKeepsFailingForAPassingCauseLeavesTheSessionRetriable) {
+  auto store = mt::OpenTempStore("merge_commit_full");
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  mt::TempStore& st = **store;
+  const std::vector<std::string> walks = StoreLabWalks(st, 1, 62);
+  ASSERT_EQ(walks.size(), 1u);
+  FailingCommits full(st.store.get(), 100, core::StatusCode::kResourceExhausted);
+  std::unique_ptr<MergeJob> job = JobOn(st, &full);
+  ASSERT_NE(job, nullptr);
+  ProgressBoard board;
+  const std::atomic<bool> not_cancelled{false};
+  job->Run(walks[0], board, not_cancelled);
+  EXPECT_EQ(full.commits_tried, 3) << "the first attempt and one after each of two waits";
+  auto rejected = st.store->GetSessionSummary(walks[0]);
+  ASSERT_TRUE(rejected.ok());
+  EXPECT_EQ(rejected->state, SessionState::kRejected);
+  EXPECT_TRUE(rejected->retry_may_help) << "a full disk is no fault of the walk";
+  EXPECT_NE(rejected->reason.find("after 3 attempts"), std::string::npos) << rejected->reason;
+  auto head = st.store->LoadHead();
+  ASSERT_TRUE(head.ok());
+  EXPECT_EQ(head->version, 0) << "nothing committed";
+
+  // A cause that will not pass (a constraint, a broken file) is not tried again.
+  auto other = mt::OpenTempStore("merge_commit_broken");
+  ASSERT_TRUE(other.ok());
+  const std::vector<std::string> more = StoreLabWalks(**other, 1, 63);
+  ASSERT_EQ(more.size(), 1u);
+  FailingCommits broken((*other)->store.get(), 100, core::StatusCode::kDataLoss);
+  std::unique_ptr<MergeJob> second = JobOn(**other, &broken);
+  ASSERT_NE(second, nullptr);
+  second->Run(more[0], board, not_cancelled);
+  EXPECT_EQ(broken.commits_tried, 1);
+  auto refused = (*other)->store->GetSessionSummary(more[0]);
+  ASSERT_TRUE(refused.ok());
+  EXPECT_FALSE(refused->retry_may_help) << refused->reason;
+}
+
 }  // namespace
 }  // namespace exomap::server
