@@ -42,7 +42,8 @@ StatusOr<SessionSubmap> BuildSessionSubmap(SessionStore& store, const std::strin
                                            const std::map<int64_t, Pose>& poses,
                                            const SubmapBuildOptions& options, int workers = 1);
 
-// "EXSM", format 1, the poses, the tree's .ot bytes, a CRC-32 trailer.
+// The common blob header ("EXSM", version 2; core/common/blob_header.h), then the poses
+// and the tree's .ot bytes. DeserializeSubmap also reads version 1 of earlier releases.
 std::string SerializeSubmap(const SessionSubmap& submap);
 // Parses SerializeSubmap's bytes; kDataLoss when they are damaged or not a submap.
 StatusOr<SessionSubmap> DeserializeSubmap(std::string_view bytes);

@@ -26,7 +26,7 @@ inline constexpr char kRoadmapBlob[] = "roadmap";                 // planning::R
 // The lifelong map folded over the sessions no merge moves any more, and which they are
 // (core/pipeline/map_layers.h).
 inline constexpr char kSettledOctreeBlob[] = "settled_octree";     // OctoMap .ot, log-odds kept
-inline constexpr char kSettledSessionsBlob[] = "settled_sessions"; // digest line, then one id a line
+inline constexpr char kSettledSessionsBlob[] = "settled_sessions"; // "EXSS": pose digest, ids
 
 // One committed map version, without its poses.
 struct MapVersionInfo {
