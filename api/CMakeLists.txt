@@ -3,5 +3,5 @@
 # Depends on core and the generated messages only, never on server/ or client/.
 add_library(exomap_api STATIC session_convert.cc navigation_convert.cc
   localization_convert.cc grpc_status.cc event_convert.cc
-  plan_status.cc)
+  plan.cc map_convert.cc)
 target_link_libraries(exomap_api PUBLIC exomap_core exomap_proto)

@@ -166,4 +166,12 @@ core::localization::Localization FromProto(const v1::LocalizeResponse& in, int64
   return out;
 }
 
+void ToProto(const LocalizeKeyframe& in, v1::QueryKeyframe* out) {
+  out->set_color_image(in.color_png);
+  if (!in.depth_png.empty()) out->set_depth_image(in.depth_png);
+  if (!in.right_png.empty()) out->set_right_image(in.right_png);
+  if (in.T_odom_base) ToProto(*in.T_odom_base, out->mutable_t_odom_base());
+  out->set_timestamp(in.timestamp);
+}
+
 }  // namespace exomap::api

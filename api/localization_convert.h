@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "api/localize_query.h"
 #include "core/common/status.h"
 #include "core/localization/localizer.h"
 #include "core/session/session_validation.h"
@@ -24,6 +25,9 @@ core::StatusOr<core::localization::QueryKeyframe> FromProto(const v1::QueryKeyfr
 // several). At most `max_keyframes` keyframes (ResourceExhausted, checked before decoding).
 core::StatusOr<std::vector<core::localization::QueryKeyframe>> FromProto(
     const v1::LocalizeRequest& in, int max_keyframes, const core::UploadLimits& limits);
+
+// A query keyframe as the client sends it (the PNGs as they are; decoded by the daemon).
+void ToProto(const LocalizeKeyframe& in, v1::QueryKeyframe* out);
 
 // The answer at map `version`.
 void ToProto(const core::localization::Localization& in, int64_t version,

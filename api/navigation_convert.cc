@@ -120,4 +120,23 @@ core::planning::PlanStatus FromProto(v1::PlanStatus status) {
   }
 }
 
+v1::Point2 ToPointProto(const Eigen::Vector2d& p) {
+  v1::Point2 out;
+  out.set_x(p.x());
+  out.set_y(p.y());
+  return out;
+}
+
+PlanResult FromProto(const v1::PlanPathResponse& r) {
+  PlanResult plan;
+  plan.status = FromProto(r.status());
+  plan.message = r.message();
+  plan.length = r.length();
+  plan.version = r.version();
+  plan.goal = {r.goal().x(), r.goal().y()};
+  for (const v1::Waypoint& w : r.waypoints()) plan.waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
+  plan.places.assign(r.places().begin(), r.places().end());
+  return plan;
+}
+
 }  // namespace exomap::api

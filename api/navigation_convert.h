@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "api/plan.h"
 #include "core/common/status.h"
 #include "core/merge/merge_stage.h"
 #include "core/planning/roadmap.h"
@@ -33,6 +34,12 @@ core::Status FromProto(const v1::Region& in, Eigen::Vector2d* min, Eigen::Vector
 
 // A region message of the box [min, max].
 v1::Region ToRegionProto(const Eigen::Vector2d& min, const Eigen::Vector2d& max);
+
+// A point message of `p`.
+v1::Point2 ToPointProto(const Eigen::Vector2d& p);
+
+// The path a PlanPath response carries, as sent (its status as FromProto below reads it).
+PlanResult FromProto(const v1::PlanPathResponse& in);
 
 // Plan statuses across the boundary; an unset or unknown value reads as kNoMap.
 v1::PlanStatus ToProto(core::planning::PlanStatus status);

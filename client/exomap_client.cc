@@ -2,29 +2,13 @@
 
 #include "api/event_convert.h"
 #include "api/grpc_status.h"
+#include "api/map_convert.h"
 #include "api/session_convert.h"
 #include "client/bundle/bundle.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace exomap::client {
 namespace {
-
-core::StatusOr<core::InterSessionEdge> FromProto(const v1::MapEdge& in) {
-  if (in.information_size() != 36) {
-    return core::InvalidArgument("map edge " + in.from_session() + "/" +
-                                 std::to_string(in.from_vertex()) + " -> " + in.to_session() +
-                                 "/" + std::to_string(in.to_vertex()) + ": information has " +
-                                 std::to_string(in.information_size()) + " values, not 36");
-  }
-  core::InterSessionEdge edge;
-  edge.from_session = in.from_session();
-  edge.from_vertex = in.from_vertex();
-  edge.to_session = in.to_session();
-  edge.to_vertex = in.to_vertex();
-  edge.T_from_to = api::FromProto(in.t_from_to());
-  for (int i = 0; i < 36; ++i) edge.information(i / 6, i % 6) = in.information(i);
-  return edge;
-}
 
 core::StatusOr<UploadResult> ToResult(const v1::UploadSessionResponse& response) {
   core::StatusOr<core::SessionSummary> summary = api::FromProto(response.session());
@@ -177,7 +161,7 @@ core::StatusOr<Trajectory> ExomapClient::GetTrajectory(const std::string& sessio
     trajectory.poses.push_back({p.vertex_id(), p.timestamp(), api::FromProto(p.pose())});
   }
   for (const v1::MapEdge& e : response.map_edges()) {
-    core::StatusOr<core::InterSessionEdge> edge = FromProto(e);
+    core::StatusOr<core::InterSessionEdge> edge = api::FromProto(e);
     if (!edge.ok()) return edge.status();
     trajectory.map_edges.push_back(std::move(edge).value());
   }

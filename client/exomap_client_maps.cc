@@ -3,6 +3,7 @@
 
 #include "client/exomap_client.h"
 #include "api/grpc_status.h"
+#include "api/map_convert.h"
 #include "api/session_convert.h"
 #include "core/common/file_bytes.h"
 
@@ -16,20 +17,6 @@ std::vector<Eigen::Vector3f> PointsFromXyz(const google::protobuf::RepeatedField
   return points;
 }
 
-MapVersion FromProto(const v1::MapVersion& v) {
-  MapVersion out;
-  out.info.version = v.version();
-  out.info.parent = v.parent();
-  out.info.merged_session = v.merged_session();
-  out.info.created_at_ms = v.created_at_ms();
-  out.info.session_count = v.session_count();
-  out.info.vertex_count = v.vertex_count();
-  out.info.is_head = v.is_head();
-  out.info.active = v.active();
-  out.has_octree = v.has_octree();
-  return out;
-}
-
 }  // namespace
 
 core::StatusOr<std::vector<MapVersion>> ExomapClient::ListVersions(int64_t* head) {
@@ -39,7 +26,11 @@ core::StatusOr<std::vector<MapVersion>> ExomapClient::ListVersions(int64_t* head
   if (!status.ok()) return api::FromGrpcStatus(status);
   if (head) *head = response.head();
   std::vector<MapVersion> versions;
-  for (const v1::MapVersion& v : response.versions()) versions.push_back(FromProto(v));
+  for (const v1::MapVersion& v : response.versions()) {
+    MapVersion version;
+    version.info = api::FromProto(v, &version.has_octree);
+    versions.push_back(std::move(version));
+  }
   return versions;
 }
 

@@ -11,15 +11,8 @@
 namespace exomap::client {
 namespace {
 
-void ToProto(const LocalizeKeyframe& in, v1::QueryKeyframe* out) {
-  out->set_color_image(in.color_png);
-  if (!in.depth_png.empty()) out->set_depth_image(in.depth_png);
-  if (!in.right_png.empty()) out->set_right_image(in.right_png);
-  if (in.T_odom_base) api::ToProto(*in.T_odom_base, out->mutable_t_odom_base());
-  out->set_timestamp(in.timestamp);
-}
-
-LocalizeAnswer FromProto(const v1::LocalizeResponse& response) {
+// The answer a response carries.
+LocalizeAnswer AnswerOf(const v1::LocalizeResponse& response) {
   LocalizeAnswer answer;
   answer.result = api::FromProto(response, &answer.version);
   return answer;
@@ -56,7 +49,7 @@ core::StatusOr<LocalizeAnswer> TrackingStream::Send(const LocalizeKeyframe& keyf
   }
   v1::TrackSessionRequest request;
   if (!camera_sent_) api::ToProto(camera_, request.mutable_camera());
-  ToProto(keyframe, request.mutable_keyframe());
+  api::ToProto(keyframe, request.mutable_keyframe());
   v1::TrackSessionResponse response;
   if (!stream_->Write(request) || !stream_->Read(&response)) {
     core::Status ended = Finish();
@@ -64,7 +57,7 @@ core::StatusOr<LocalizeAnswer> TrackingStream::Send(const LocalizeKeyframe& keyf
                      : ended;
   }
   camera_sent_ = true;
-  return FromProto(response.localization());
+  return AnswerOf(response.localization());
 }
 
 core::Status TrackingStream::Finish() {
@@ -86,13 +79,13 @@ core::StatusOr<LocalizeAnswer> LocalizationClient::Localize(
     const std::vector<LocalizeKeyframe>& keyframes, const core::CameraCalibration& camera) {
   v1::LocalizeRequest request;
   api::ToProto(camera, request.mutable_camera());
-  for (const LocalizeKeyframe& k : keyframes) ToProto(k, request.add_keyframes());
+  for (const LocalizeKeyframe& k : keyframes) api::ToProto(k, request.add_keyframes());
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout_);
   v1::LocalizeResponse response;
   grpc::Status status = stub_->Localize(&context, request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
-  return FromProto(response);
+  return AnswerOf(response);
 }
 
 std::unique_ptr<TrackingStream> LocalizationClient::Track(const core::CameraCalibration& camera) {

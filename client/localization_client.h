@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "api/localize_query.h"
 #include "client/navigation_client.h"
 #include "core/common/status.h"
 #include "core/localization/localizer.h"
@@ -22,14 +23,7 @@
 
 namespace exomap::client {
 
-// One keyframe as the exoskeleton sees it: encoded PNGs and its odometry pose.
-struct LocalizeKeyframe {
-  std::string color_png;  // required, 8-bit, undistorted
-  std::string depth_png;  // optional
-  std::string right_png;  // optional
-  std::optional<core::Pose> T_odom_base;  // required for several keyframes and for tracking
-  double timestamp = 0;
-};
+using api::LocalizeKeyframe;  // one query keyframe (api/localize_query.h)
 
 // A bundle's keyframe as a query (header from ReadBundleHeader): its colour and depth PNGs,
 // and its vertex pose in the bundle's own frame as T_odom_base.

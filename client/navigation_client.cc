@@ -10,23 +10,6 @@
 namespace exomap::client {
 namespace {
 
-PlanResult FromProto(const v1::PlanPathResponse& r) {
-  PlanResult plan;
-  plan.status = api::FromProto(r.status());
-  plan.message = r.message();
-  plan.length = r.length();
-  plan.version = r.version();
-  plan.goal = {r.goal().x(), r.goal().y()};
-  for (const v1::Waypoint& w : r.waypoints()) plan.waypoints.push_back({w.x(), w.y(), w.z(), w.yaw()});
-  plan.places.assign(r.places().begin(), r.places().end());
-  return plan;
-}
-
-void SetPoint(const Eigen::Vector2d& p, v1::Point2* out) {
-  out->set_x(p.x());
-  out->set_y(p.y());
-}
-
 // Errors that re-planning on a later map cannot fix.
 bool IsPermanent(const core::Status& status) {
   return status.code() == core::StatusCode::kInvalidArgument ||
@@ -69,21 +52,21 @@ core::StatusOr<PlanResult> NavigationClient::CallPlan(const v1::PlanPathRequest&
   v1::PlanPathResponse response;
   grpc::Status status = stub_->PlanPath(&context, request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
-  return FromProto(response);
+  return api::FromProto(response);
 }
 
 core::StatusOr<PlanResult> NavigationClient::Plan(const Eigen::Vector2d& start,
                                                   const Eigen::Vector2d& goal) {
   v1::PlanPathRequest request;
-  SetPoint(start, request.mutable_start());
-  SetPoint(goal, request.mutable_goal_point());
+  *request.mutable_start() = api::ToPointProto(start);
+  *request.mutable_goal_point() = api::ToPointProto(goal);
   return CallPlan(request);
 }
 
 core::StatusOr<PlanResult> NavigationClient::PlanToLabel(const Eigen::Vector2d& start,
                                                          const std::string& label) {
   v1::PlanPathRequest request;
-  SetPoint(start, request.mutable_start());
+  *request.mutable_start() = api::ToPointProto(start);
   request.set_goal_label(label);
   return CallPlan(request);
 }

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "api/events.h"
-#include "api/plan_status.h"
+#include "api/plan.h"
 #include "client/connection.h"
 #include "core/common/status.h"
 #include "core/planning/roadmap.h"
@@ -31,22 +31,9 @@ using PlanStatus = core::planning::PlanStatus;
 // "OK", "START_NOT_TRAVERSABLE", ... (the proto names without the prefix).
 using api::PlanStatusProtoName;
 
-// One pose along a path, map frame.
-struct Waypoint {
-  double x = 0, y = 0, z = 0, yaw = 0;
-};
-
-// A planned path, or why there is none.
-struct PlanResult {
-  PlanStatus status = PlanStatus::kOk;
-  std::string message;
-  std::vector<Waypoint> waypoints;
-  double length = 0;                // metres in x-y
-  int64_t version = 0;              // the map version planned on
-  std::vector<std::string> places;  // labels passed, in order
-  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  // the goal planned to
-  bool ok() const { return status == PlanStatus::kOk; }
-};
+// A path and where it goes, or why there is none.
+using api::PlanResult;
+using api::Waypoint;
 
 // An x-y box of the map frame: (min corner, max corner).
 using Region = core::planning::Region;

@@ -1,6 +1,7 @@
 #include "server/handlers/map_handlers.h"
 
 #include "api/event_convert.h"
+#include "api/map_convert.h"
 #include "api/session_convert.h"
 #include "server/grpc_status.h"
 #include "server/merge_queue.h"
@@ -25,17 +26,6 @@ MergeProgress FinalEventFromStore(const core::SessionSummary& s) {
   e.keyframes_done = s.keyframe_count;
   e.done = true;
   return e;
-}
-
-void ToProto(const core::InterSessionEdge& in, v1::MapEdge* out) {
-  out->set_from_session(in.from_session);
-  out->set_from_vertex(in.from_vertex);
-  out->set_to_session(in.to_session);
-  out->set_to_vertex(in.to_vertex);
-  api::ToProto(in.T_from_to, out->mutable_t_from_to());
-  for (int r = 0; r < 6; ++r) {
-    for (int c = 0; c < 6; ++c) out->add_information(in.information(r, c));
-  }
 }
 
 }  // namespace
@@ -98,7 +88,7 @@ grpc::Status HandleGetTrajectory(ServiceContext& ctx, const v1::GetTrajectoryReq
     api::ToProto(pose->second, out->mutable_pose());
   }
   for (const core::InterSessionEdge& e : head->inter_session_edges) {
-    if (e.from_session == id || e.to_session == id) ToProto(e, response->add_map_edges());
+    if (e.from_session == id || e.to_session == id) api::ToProto(e, response->add_map_edges());
   }
   return grpc::Status::OK;
 }

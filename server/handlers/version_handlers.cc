@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "api/map_convert.h"
 #include "api/session_convert.h"
 #include "server/client_text.h"
 #include "server/grpc_status.h"
@@ -14,19 +15,6 @@
 
 namespace exomap::server {
 namespace {
-
-void ToProto(const core::MapVersionInfo& in, v1::MapVersion* out) {
-  out->set_version(in.version);
-  out->set_parent(in.parent);
-  out->set_merged_session(in.merged_session);
-  out->set_created_at_ms(in.created_at_ms);
-  out->set_session_count(in.session_count);
-  out->set_vertex_count(in.vertex_count);
-  out->set_is_head(in.is_head);
-  out->set_active(in.active);
-  out->set_has_octree(std::count(in.blob_names.begin(), in.blob_names.end(),
-                                 core::kLifelongOctreeBlob) > 0);
-}
 
 // Tells watchers of the rolled-back sessions that their merge is undone.
 void PublishRolledBack(ServiceContext& ctx, const core::RollbackResult& result) {
@@ -56,7 +44,7 @@ grpc::Status HandleListVersions(ServiceContext& ctx, const v1::ListVersionsReque
   core::StatusOr<std::vector<core::MapVersionInfo>> versions = ctx.maps->ListVersions();
   if (!versions.ok()) return ToGrpcStatus(versions.status());
   for (const core::MapVersionInfo& v : *versions) {
-    ToProto(v, response->add_versions());
+    api::ToProto(v, response->add_versions());
     if (v.is_head) response->set_head(v.version);
   }
   return grpc::Status::OK;

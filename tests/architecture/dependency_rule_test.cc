@@ -2,6 +2,8 @@
 // storage/ never includes gRPC or protobuf; the simulator sim/ is a tool on top of core/ (and
 // the client's bundle writer) that never includes the server, the store or the tests.
 // client/ never includes server/ (what both need is in api/), and api/ includes neither.
+// Only api/ converts protos: outside it no function named ToProto/FromProto (or To...Proto)
+// is defined, so a handler or a client call uses api/'s conversion instead of its own.
 // Scans every source file's #include lines.
 
 #include <gmock/gmock.h>
@@ -27,6 +29,27 @@ std::vector<std::string> ForbiddenIncludesUnder(const fs::path& root, const std:
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
       if (line.find("#include") != std::string::npos && std::regex_search(line, forbidden)) {
+        hits.push_back(entry.path().string() + ":" + std::to_string(n) + ": " + line);
+      }
+    }
+  }
+  return hits;
+}
+
+// Returns "file:line: text" for every line under `root` (sources of any folder but api/)
+// that starts a definition or declaration of a proto conversion: a line beginning at column 0
+// (the code's functions are not indented) naming ToProto, FromProto or To<Something>Proto
+// followed by "(". Calls are indented or qualified (api::ToProto) and do not count.
+std::vector<std::string> ConversionsDefinedUnder(const fs::path& root) {
+  static const std::regex definition(R"(^[A-Za-z].*\b(ToProto|FromProto|To[A-Z]\w*Proto)\s*\()");
+  std::vector<std::string> hits;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".h" && ext != ".cc") continue;
+    std::ifstream in(entry.path());
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
+      if (std::regex_search(line, definition)) {
         hits.push_back(entry.path().string() + ":" + std::to_string(n) + ": " + line);
       }
     }
@@ -85,6 +108,29 @@ TEST(DependencyRuleTest, TheClientRuleDetectsAViolation) {
   WriteSource(tree.path(), "client/bad.cc", "#include \"client/exomap_client.h\"\n");
   EXPECT_THAT(ForbiddenIncludesUnder(tree.path(), kServerOrClientInclude),
               ::testing::ElementsAre(::testing::HasSubstr("bad.cc:1:")));
+}
+
+TEST(DependencyRuleTest, OnlyApiConvertsProtos) {
+  for (const char* folder : {"server", "client"}) {
+    EXPECT_THAT(ConversionsDefinedUnder(fs::path(EXOMAP_SOURCE_DIR) / folder), ::testing::IsEmpty())
+        << "move the conversion into api/";
+  }
+}
+
+TEST(DependencyRuleTest, TheConversionRuleDetectsAViolation) {
+  exomap::testing::TempDir tree;
+  WriteSource(tree.path(), "server/ok.cc",
+              "void Handle() {\n  api::ToProto(summary, response->mutable_session());\n"
+              "  ToProto(e, out);\n}\n");
+  EXPECT_THAT(ConversionsDefinedUnder(tree.path()), ::testing::IsEmpty());
+  WriteSource(tree.path(), "server/bad.cc",
+              "namespace {\nvoid ToProto(const core::Pose& in, v1::Pose* out) {\n}\n"
+              "MapVersion FromProto(const v1::MapVersion& v);\n"
+              "v1::Region ToRegionProto(const Eigen::Vector2d& min);\n}\n");
+  EXPECT_THAT(ConversionsDefinedUnder(tree.path()),
+              ::testing::ElementsAre(::testing::HasSubstr("bad.cc:2:"),
+                                     ::testing::HasSubstr("bad.cc:4:"),
+                                     ::testing::HasSubstr("bad.cc:5:")));
 }
 
 TEST(DependencyRuleTest, TheRuleDetectsAViolation) {

@@ -1,4 +1,4 @@
-#include "api/plan_status.h"
+#include "api/plan.h"
 
 namespace exomap::api {
 
