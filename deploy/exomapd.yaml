@@ -58,12 +58,16 @@ upload_limits:
 # is refused at once with RESOURCE_EXHAUSTED naming the key; retry when one has finished.
 calls:
   max_uploads: 8     # UploadSession calls at once. Default 8.
-  max_streams: 64    # long-lived streams at once: WatchMap, WatchSession, TrackSession and
-                     # UploadSession (an upload takes one of each). Default 64.
+  max_streams: 64    # long-lived streams at once: WatchMap, WatchSession, TrackSession,
+                     # ExportMap and UploadSession (an upload takes one of each). Default 64.
   # An upload whose client sends nothing for this many seconds (between two messages; a
   # whole keyframe must arrive within it) is ended with DEADLINE_EXCEEDED and stores
   # nothing. Default 30.
   upload_idle_timeout_seconds: 30
+  # A TrackSession whose controller sends no keyframe for this many seconds is ended with
+  # DEADLINE_EXCEEDED (its thread and slot freed); the controller opens a new one. Default
+  # 120.
+  track_idle_timeout_seconds: 120
 
 # How many of the newest merged sessions a merge may still move (pose-graph optimisation).
 # Older sessions are settled: held where they are, and their part of the lifelong map is

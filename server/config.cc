@@ -112,6 +112,8 @@ core::Status ReadCalls(const YAML::Node& node, CallsConfig* calls) {
       EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &calls->max_streams));
     } else if (key == "upload_idle_timeout_seconds") {
       EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &calls->upload_idle_timeout_seconds));
+    } else if (key == "track_idle_timeout_seconds") {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, &calls->track_idle_timeout_seconds));
     } else {
       return core::InvalidArgument("unknown key '" + full + "'");
     }
@@ -154,6 +156,9 @@ core::Status ValidateCalls(const CallsConfig& calls) {
   }
   if (!(calls.upload_idle_timeout_seconds > 0) || calls.upload_idle_timeout_seconds > 86400) {
     return core::InvalidArgument("calls.upload_idle_timeout_seconds must be in (0, 86400]");
+  }
+  if (!(calls.track_idle_timeout_seconds > 0) || calls.track_idle_timeout_seconds > 86400) {
+    return core::InvalidArgument("calls.track_idle_timeout_seconds must be in (0, 86400]");
   }
   return core::Status::Ok();
 }

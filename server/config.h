@@ -36,6 +36,7 @@ struct CallsConfig {
   int max_uploads = 8;                       // UploadSession calls at once
   int max_streams = 64;                      // WatchMap, WatchSession, TrackSession, UploadSession
   double upload_idle_timeout_seconds = 30;   // an upload receiving nothing this long is cancelled
+  double track_idle_timeout_seconds = 120;   // a TrackSession receiving nothing this long ends
 };
 
 struct ServerConfig {

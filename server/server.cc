@@ -105,15 +105,30 @@ core::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ListenCredentials(
   return TlsCredentials(config.tls);
 }
 
-// Ends uploads whose client sent nothing for `seconds` (calls.upload_idle_timeout_seconds).
-std::unique_ptr<IdleWatchdog> UploadWatchdog(double seconds) {
+// Ends calls whose client sent nothing for `seconds`, with DEADLINE_EXCEEDED and `message`.
+std::unique_ptr<IdleWatchdog> Watchdog(double seconds, std::string message) {
   return std::make_unique<IdleWatchdog>(
       std::chrono::duration_cast<IdleWatchdog::Clock::duration>(
           std::chrono::duration<double>(seconds)),
-      grpc::StatusCode::DEADLINE_EXCEEDED,
-      fmt::format("upload cancelled: nothing received for {:g} s (calls.upload_idle_timeout_"
-                  "seconds in the exomapd config); nothing of it was stored, upload it again",
-                  seconds));
+      grpc::StatusCode::DEADLINE_EXCEEDED, std::move(message));
+}
+
+// Ends uploads whose client sent nothing for `seconds` (calls.upload_idle_timeout_seconds).
+std::unique_ptr<IdleWatchdog> UploadWatchdog(double seconds) {
+  return Watchdog(seconds,
+                  fmt::format("upload cancelled: nothing received for {:g} s (calls.upload_idle_"
+                              "timeout_seconds in the exomapd config); nothing of it was stored, "
+                              "upload it again",
+                              seconds));
+}
+
+// Ends TrackSession streams whose controller sent nothing for `seconds`
+// (calls.track_idle_timeout_seconds): a controller that went away frees its thread and slot.
+std::unique_ptr<IdleWatchdog> TrackWatchdog(double seconds) {
+  return Watchdog(seconds, fmt::format("tracking ended: no keyframe received for {:g} s "
+                                       "(calls.track_idle_timeout_seconds in the exomapd "
+                                       "config); open a new TrackSession to go on",
+                                       seconds));
 }
 
 }  // namespace
@@ -262,10 +277,12 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->upload_slots_ = std::make_unique<CallSlots>("uploads", "calls.max_uploads",
                                                       config.calls.max_uploads);
   server->stream_slots_ = std::make_unique<CallSlots>(
-      "long-lived streams (WatchMap, WatchSession, TrackSession, UploadSession)",
+      "long-lived streams (WatchMap, WatchSession, TrackSession, UploadSession, ExportMap)",
       "calls.max_streams", config.calls.max_streams);
   server->upload_watchdog_ = UploadWatchdog(config.calls.upload_idle_timeout_seconds);
   server->ctx_.upload_watchdog = server->upload_watchdog_.get();
+  server->track_watchdog_ = TrackWatchdog(config.calls.track_idle_timeout_seconds);
+  server->ctx_.track_watchdog = server->track_watchdog_.get();
   server->ctx_.upload_slots = server->upload_slots_.get();
   server->ctx_.stream_slots = server->stream_slots_.get();
   server->session_service_ = std::make_unique<SessionServiceImpl>(server->ctx_);

@@ -75,6 +75,7 @@ class ExomapServer {
   std::unique_ptr<CallSlots> upload_slots_;    // before grpc_server_: calls hold slots
   std::unique_ptr<CallSlots> stream_slots_;
   std::unique_ptr<IdleWatchdog> upload_watchdog_;  // before grpc_server_: uploads use it
+  std::unique_ptr<IdleWatchdog> track_watchdog_;   // before grpc_server_: TrackSession uses it
   std::unique_ptr<grpc::Server> grpc_server_;
   std::string address_;
 };

@@ -37,6 +37,7 @@ struct ServiceContext {
   CallSlots* upload_slots = nullptr;    // not owned; null: no bound on uploads at once
   CallSlots* stream_slots = nullptr;    // not owned; null: no bound on long-lived streams
   IdleWatchdog* upload_watchdog = nullptr;  // not owned; null: uploads may wait for ever
+  IdleWatchdog* track_watchdog = nullptr;   // not owned; null: TrackSession may wait for ever
   ServerConfig config;
   std::atomic<bool> shutting_down{false};  // set on SIGTERM: new uploads are refused
 };

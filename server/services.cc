@@ -36,8 +36,8 @@ grpc::Status RunCaught(std::string_view method, Fn&& fn) {
 
 // Every RPC goes through here: the caller's role is checked against `method`'s policy
 // (server/auth/method_policy.cc) before the handler runs; a denied call never reaches it.
-// The long-lived calls (uploads, WatchMap, WatchSession, TrackSession) then take a slot
-// (RunInSlot, ctx.upload_slots / ctx.stream_slots), so a denied call takes none.
+// The long-lived calls (uploads, WatchMap, WatchSession, TrackSession, ExportMap) then take a
+// slot (RunInSlot, ctx.upload_slots / ctx.stream_slots), so a denied call takes none.
 template <typename Fn>
 grpc::Status Guard(ServiceContext& ctx, grpc::ServerContext* rpc, std::string_view method,
                    Fn&& fn) {
@@ -209,8 +209,10 @@ grpc::Status MapServiceImpl::GetChanges(grpc::ServerContext* rpc,
 grpc::Status MapServiceImpl::ExportMap(grpc::ServerContext* rpc,
                                        const v1::ExportMapRequest* request,
                                        grpc::ServerWriter<v1::MapChunk>* writer) {
-  return Guard(ctx_, rpc, Method(kMap, "ExportMap"),
-               [&] { return HandleExportMap(ctx_, rpc, *request, writer); });
+  return Guard(ctx_, rpc, Method(kMap, "ExportMap"), [&] {
+    return RunInSlot(ctx_.stream_slots,
+                     [&] { return HandleExportMap(ctx_, rpc, *request, writer); });
+  });
 }
 
 grpc::Status MapServiceImpl::Localize(grpc::ServerContext* rpc, const v1::LocalizeRequest* request,

@@ -9,6 +9,7 @@
 #include "api/session_convert.h"
 #include "core/localization/walk_tracker.h"
 #include "server/grpc_status.h"
+#include "server/idle_watchdog.h"
 #include "server/map_view.h"
 
 namespace exomap::server {
@@ -64,7 +65,15 @@ grpc::Status HandleTrackSession(
   core::localization::WalkTracker tracker(OptionsOf(ctx), kTrackingWindow);
   std::optional<core::CameraCalibration> camera;
   v1::TrackSessionRequest request;
-  while (!rpc->IsCancelled() && stream->Read(&request)) {
+  IdleWatchdog::Watch watch(ctx.track_watchdog, rpc);
+  while (!rpc->IsCancelled()) {
+    watch.BeginWait();
+    const bool received = stream->Read(&request);
+    watch.EndWait();
+    if (!received) {
+      if (watch.timed_out()) return ctx.track_watchdog->status();
+      break;
+    }
     const int index = static_cast<int>(tracker.keyframes());
     if (request.has_camera()) {
       auto parsed = api::FromProto(request.camera());

@@ -33,6 +33,7 @@ WATCH_SESSION = "/exomap.v1.SessionService/WatchSession"
 TRACK = "/exomap.v1.MapService/TrackSession"
 GET_SESSION = "/exomap.v1.SessionService/GetSession"
 LIST_SESSIONS = "/exomap.v1.AdminService/ListSessions"
+EXPORT_MAP = "/exomap.v1.MapService/ExportMap"
 
 WIDTH, HEIGHT = 16, 12  # the test sessions' images
 WAIT_S = 20  # the longest a test waits for the daemon to notice a closed call
@@ -184,6 +185,8 @@ class CallLimitsTest(unittest.TestCase):
                                               timeout=10))
             elif path == TRACK:
                 next(self.stub(channel, path)(iter([]), timeout=10))
+            elif path == EXPORT_MAP:
+                next(self.stub(channel, path)(self.request(path), timeout=10), None)
             else:
                 self.stub(channel, path)(iter([]), timeout=10)
             return grpc.StatusCode.OK, ""
@@ -207,7 +210,7 @@ class CallLimitsTest(unittest.TestCase):
                                                "upload_idle_timeout_seconds": 600})
         with grpc.insecure_channel(daemon.address) as channel:
             held = [self.open_watch_map(channel) for _ in range(3)]
-            for path in (WATCH_MAP, WATCH_SESSION, TRACK, UPLOAD):
+            for path in (WATCH_MAP, WATCH_SESSION, TRACK, UPLOAD, EXPORT_MAP):
                 code, details = self.code_of_extra_stream(channel, path)
                 self.assertEqual(code, grpc.StatusCode.RESOURCE_EXHAUSTED, (path, details))
                 self.assertIn("all 3 are in use", details)
@@ -278,6 +281,33 @@ class CallLimitsTest(unittest.TestCase):
         # The keyframe it sent was spooled to a temporary file that is gone with it.
         left = set(os.listdir(daemon.directory)) - {"exomapd.yaml", "exomapd.log"}
         self.assertEqual({f for f in left if not f.startswith("exomap.")}, set(), left)
+
+    def test_an_idle_track_session_is_ended_and_frees_its_slot(self):
+        daemon = self.start_daemon("idle-track", {"max_streams": 1,
+                                                  "track_idle_timeout_seconds": 0.5})
+        opened = threading.Event()
+
+        def nothing_after_opening():
+            opened.set()
+            threading.Event().wait(WAIT_S)  # a controller that went quiet
+            return
+            yield  # a generator that sends nothing
+
+        with grpc.insecure_channel(daemon.address) as channel:
+            responses = self.stub(channel, TRACK)(nothing_after_opening(), timeout=WAIT_S)
+            with self.assertRaises(grpc.RpcError) as ended:
+                next(responses)
+            self.assertTrue(opened.is_set())
+            self.assertEqual(ended.exception.code(), grpc.StatusCode.DEADLINE_EXCEEDED,
+                             ended.exception.details())
+            self.assertEqual(ended.exception.details(),
+                             "tracking ended: no keyframe received for 0.5 s "
+                             "(calls.track_idle_timeout_seconds in the exomapd config); "
+                             "open a new TrackSession to go on")
+            # Its slot (max_streams is 1) is free again.
+            code, details = self.until(lambda: self.code_of_extra_stream(channel, WATCH_MAP),
+                                       lambda r: r[0] != grpc.StatusCode.RESOURCE_EXHAUSTED)
+            self.assertEqual(code, grpc.StatusCode.OK, details)
 
     def get_session(self, channel, session_id):
         try:
