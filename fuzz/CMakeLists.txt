@@ -29,6 +29,7 @@ endforeach()
 
 set(src ${CMAKE_SOURCE_DIR})
 add_library(exomap_fuzz_parsers STATIC
+  ${src}/core/common/blob_header.cc
   ${src}/core/common/status.cc
   ${src}/core/common/uuid.cc
   ${src}/core/session/session.cc

@@ -13,6 +13,7 @@
 #include "api/session_convert.h"
 #include "bundle_parts.h"
 #include "client/bundle/bundle.h"
+#include "core/common/blob_header.h"
 #include "core/io/g2o.h"
 #include "core/io/pcd.h"
 #include "core/io/ply.h"
@@ -145,9 +146,9 @@ int main(int argc, char** argv) {
   const auto tree = TinyTree();
   auto voc = core::recognition::Vocabulary::FromTree(tree);
   Check(voc.ok(), "the seed vocabulary tree is refused: " + voc.status().ToString());
-  if (voc.ok()) {  // without its CRC trailer: fuzz_vocabulary appends one that matches
+  if (voc.ok()) {  // the body without its blob header: fuzz_vocabulary wraps it again
     const std::string blob = voc->Serialize();
-    Write(out / "vocabulary", "tiny", blob.substr(0, blob.size() - 4));
+    Write(out / "vocabulary", "tiny", blob.substr(core::kBlobHeaderBytes));
   }
   const std::string yaml = TinyDbow2Yaml(tree);
   Check(core::recognition::ParseDbow2YamlVocabulary(yaml).ok(), "the DBoW2 YAML seed does not parse");
