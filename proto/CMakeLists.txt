@@ -10,6 +10,7 @@ set(EXOMAP_PROTOS
   exomap/v1/localization.proto
   grpc/health/v1/health.proto
   grpc/reflection/v1alpha/reflection.proto
+  grpc/reflection/v1/reflection.proto
 )
 set(gen_dir ${CMAKE_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${gen_dir})

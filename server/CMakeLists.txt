@@ -27,6 +27,7 @@ add_library(exomap_server STATIC
   client_text.cc
   json_log_format.cc
   parse_error_interceptor.cc
+  reflection_v1.cc
   session_id.cc
   store_lock.cc
   auth/roles.cc

@@ -24,6 +24,7 @@
 #include "server/merge_job.h"
 #include "server/merge_queue.h"
 #include "server/parse_error_interceptor.h"
+#include "server/reflection_v1.h"
 #include "server/services.h"
 
 namespace exomap::server {
@@ -288,6 +289,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   server->session_service_ = std::make_unique<SessionServiceImpl>(server->ctx_);
   server->admin_service_ = std::make_unique<AdminServiceImpl>(server->ctx_);
   server->map_service_ = std::make_unique<MapServiceImpl>(server->ctx_);
+  server->reflection_v1_ = std::make_unique<ReflectionV1Service>();
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -306,6 +308,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   builder.RegisterService(server->session_service_.get());
   builder.RegisterService(server->admin_service_.get());
   builder.RegisterService(server->map_service_.get());
+  builder.RegisterService(server->reflection_v1_.get());
   server->grpc_server_ = builder.BuildAndStart();
   if (!server->grpc_server_ || bound_port == 0) {
     return core::FailedPrecondition("cannot listen on " + config.listen +
@@ -313,6 +316,7 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   }
   const std::string host = config.listen.substr(0, config.listen.rfind(':'));
   server->address_ = host + ":" + std::to_string(bound_port);
+  server->reflection_v1_->set_backend(server->grpc_server_->InProcessChannel({}));
   server->grpc_server_->GetHealthCheckService()->SetServingStatus(true);
   return server;
 }

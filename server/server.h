@@ -19,6 +19,7 @@ class IdleWatchdog;
 class SessionServiceImpl;
 class AdminServiceImpl;
 class MapServiceImpl;
+class ReflectionV1Service;
 class MergeJob;
 class MergeQueue;
 class MapView;
@@ -69,6 +70,7 @@ class ExomapServer {
   std::unique_ptr<SessionServiceImpl> session_service_;
   std::unique_ptr<AdminServiceImpl> admin_service_;
   std::unique_ptr<MapServiceImpl> map_service_;
+  std::unique_ptr<ReflectionV1Service> reflection_v1_;
   std::unique_ptr<MergeJob> merge_job_;
   std::unique_ptr<MergeQueue> merge_queue_;
   std::unique_ptr<FeaturePool> feature_pool_;  // before grpc_server_: uploads use it

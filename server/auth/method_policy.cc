@@ -31,6 +31,7 @@ const std::vector<MethodPolicy>& MethodPolicies() {
       {"/grpc.health.v1.Health/Check", true, Role::kAdmin},
       {"/grpc.health.v1.Health/Watch", true, Role::kAdmin},
       {"/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", true, Role::kAdmin},
+      {"/grpc.reflection.v1.ServerReflection/ServerReflectionInfo", true, Role::kAdmin},
   };
   return kPolicies;
 }

@@ -4,6 +4,7 @@
 
 #include <gmock/gmock.h>
 #include <grpcpp/grpcpp.h>
+#include <google/protobuf/descriptor.pb.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -15,6 +16,7 @@
 
 #include "client/exomap_client.h"
 #include "client/navigation_client.h"
+#include "grpc/reflection/v1/reflection.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/integration/daemon_process.h"
 
@@ -211,6 +213,38 @@ TEST_F(DaemonTest, ReflectionListsTheServices) {
   for (const auto& s : response.list_services_response().service()) names.push_back(s.name());
   EXPECT_THAT(names, ::testing::IsSupersetOf({"exomap.v1.SessionService", "exomap.v1.AdminService",
                                               "grpc.health.v1.Health"}));
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+// Reflection v1, which newer tools ask for first, answers as v1alpha does: the services,
+// and the descriptor of a file by a symbol in it.
+TEST_F(DaemonTest, ReflectionV1ListsTheServicesAndDescribesThem) {
+  namespace v1 = grpc::reflection::v1;
+  auto channel = grpc::CreateChannel(daemon_.address(), grpc::InsecureChannelCredentials());
+  auto stub = v1::ServerReflection::NewStub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto stream = stub->ServerReflectionInfo(&context);
+  v1::ServerReflectionRequest list;
+  list.set_list_services("");
+  ASSERT_TRUE(stream->Write(list));
+  v1::ServerReflectionResponse listed;
+  ASSERT_TRUE(stream->Read(&listed));
+  std::vector<std::string> names;
+  for (const auto& s : listed.list_services_response().service()) names.push_back(s.name());
+  EXPECT_THAT(names, ::testing::IsSupersetOf({"exomap.v1.MapService", "grpc.health.v1.Health",
+                                              "grpc.reflection.v1.ServerReflection"}));
+  v1::ServerReflectionRequest symbol;
+  symbol.set_file_containing_symbol("exomap.v1.MapService");
+  ASSERT_TRUE(stream->Write(symbol));
+  v1::ServerReflectionResponse described;
+  ASSERT_TRUE(stream->Read(&described));
+  ASSERT_GT(described.file_descriptor_response().file_descriptor_proto_size(), 0);
+  google::protobuf::FileDescriptorProto file;
+  ASSERT_TRUE(file.ParseFromString(described.file_descriptor_response().file_descriptor_proto(0)));
+  EXPECT_EQ(file.package(), "exomap.v1");
+  EXPECT_EQ(described.original_request().file_containing_symbol(), "exomap.v1.MapService");
+  stream->WritesDone();
   EXPECT_TRUE(stream->Finish().ok());
 }
 
