@@ -12,6 +12,10 @@
 #include <filesystem>
 
 #include "core/common/file_bytes.h"
+#include "exomap/v1/admin_service.grpc.pb.h"
+#include "exomap/v1/map_service.grpc.pb.h"
+#include "exomap/v1/session_service.grpc.pb.h"
+#include "grpc/health/v1/health.pb.h"
 #include "server/auth/audit_log.h"
 #include "server/auth/authorizer.h"
 #include "server/call_slots.h"
@@ -317,7 +321,17 @@ core::StatusOr<std::unique_ptr<ExomapServer>> ExomapServer::Start(const ServerCo
   const std::string host = config.listen.substr(0, config.listen.rfind(':'));
   server->address_ = host + ":" + std::to_string(bound_port);
   server->reflection_v1_->set_backend(server->grpc_server_->InProcessChannel({}));
-  server->grpc_server_->GetHealthCheckService()->SetServingStatus(true);
+  // Health of each exomap service by name (what per-service probes ask), and overall ("").
+  grpc::HealthCheckServiceInterface* health = server->grpc_server_->GetHealthCheckService();
+  for (const char* service : {exomap::v1::SessionService::service_full_name(),
+                              exomap::v1::AdminService::service_full_name(),
+                              exomap::v1::MapService::service_full_name()}) {
+    health->SetServingStatus(service, true);
+  }
+  health->SetServingStatus(true);
+  // gRPC's own health service keeps no protobuf descriptors; ours of the same .proto make
+  // reflection able to describe grpc.health.v1.Health to generic tools.
+  (void)grpc::health::v1::HealthCheckRequest::descriptor();
   return server;
 }
 

@@ -16,6 +16,7 @@
 
 #include "client/exomap_client.h"
 #include "client/navigation_client.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "grpc/reflection/v1/reflection.grpc.pb.h"
 #include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
 #include "tests/integration/daemon_process.h"
@@ -244,6 +245,46 @@ TEST_F(DaemonTest, ReflectionV1ListsTheServicesAndDescribesThem) {
   ASSERT_TRUE(file.ParseFromString(described.file_descriptor_response().file_descriptor_proto(0)));
   EXPECT_EQ(file.package(), "exomap.v1");
   EXPECT_EQ(described.original_request().file_containing_symbol(), "exomap.v1.MapService");
+  stream->WritesDone();
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+// Probes may ask for one service by name; reflection describes the health service too.
+TEST_F(DaemonTest, HealthAnswersPerServiceAndReflectionDescribesIt) {
+  auto channel = grpc::CreateChannel(daemon_.address(), grpc::InsecureChannelCredentials());
+  auto health = grpc::health::v1::Health::NewStub(channel);
+  for (const std::string service :
+       {"", "exomap.v1.SessionService", "exomap.v1.AdminService", "exomap.v1.MapService"}) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    grpc::health::v1::HealthCheckResponse response;
+    ASSERT_TRUE(health->Check(&context, request, &response).ok()) << service;
+    EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING) << service;
+  }
+  {
+    grpc::ClientContext context;
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service("exomap.v1.NoSuchService");
+    grpc::health::v1::HealthCheckResponse response;
+    EXPECT_EQ(health->Check(&context, request, &response).error_code(),
+              grpc::StatusCode::NOT_FOUND);
+  }
+  auto reflection = grpc::reflection::v1::ServerReflection::NewStub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto stream = reflection->ServerReflectionInfo(&context);
+  grpc::reflection::v1::ServerReflectionRequest symbol;
+  symbol.set_file_containing_symbol("grpc.health.v1.Health");
+  ASSERT_TRUE(stream->Write(symbol));
+  grpc::reflection::v1::ServerReflectionResponse described;
+  ASSERT_TRUE(stream->Read(&described));
+  ASSERT_GT(described.file_descriptor_response().file_descriptor_proto_size(), 0)
+      << described.error_response().error_message();
+  google::protobuf::FileDescriptorProto file;
+  ASSERT_TRUE(file.ParseFromString(described.file_descriptor_response().file_descriptor_proto(0)));
+  EXPECT_EQ(file.package(), "grpc.health.v1");
   stream->WritesDone();
   EXPECT_TRUE(stream->Finish().ok());
 }
