@@ -5,6 +5,7 @@
 #include "api/map_convert.h"
 #include "api/session_convert.h"
 #include "client/bundle/bundle.h"
+#include "client/stubs.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace exomap::client {
@@ -24,10 +25,12 @@ ExomapClient::ExomapClient(const std::string& address, const ClientOptions& opti
 ExomapClient::ExomapClient(const Connection& connection, const ClientOptions& options)
     : options_(options) {
   channel_ = MakeChannel(connection, options.max_message_bytes);
-  sessions_ = v1::SessionService::NewStub(channel_);
-  admin_ = v1::AdminService::NewStub(channel_);
-  maps_ = v1::MapService::NewStub(channel_);
+  sessions_ = std::make_unique<SessionStub>(channel_);
+  admin_ = std::make_unique<AdminStub>(channel_);
+  maps_ = std::make_unique<MapStub>(channel_);
 }
+
+ExomapClient::~ExomapClient() = default;
 
 std::unique_ptr<grpc::ClientContext> ExomapClient::MakeContext(std::chrono::seconds timeout) const {
   auto context = std::make_unique<grpc::ClientContext>();
@@ -41,7 +44,7 @@ core::StatusOr<UploadResult> ExomapClient::UploadBundle(const std::filesystem::p
   if (!header.ok()) return header.status();
   auto context = MakeContext(options_.upload_timeout);
   v1::UploadSessionResponse response;
-  auto writer = sessions_->UploadSession(context.get(), &response);
+  auto writer = sessions_->rpc->UploadSession(context.get(), &response);
   v1::UploadSessionRequest request;
   api::ToProto(*header, request.mutable_header());
   bool open = writer->Write(request);
@@ -67,7 +70,7 @@ core::StatusOr<UploadResult> ExomapClient::UploadBundle(const std::filesystem::p
 core::StatusOr<UploadResult> ExomapClient::UploadSession(const core::Session& session) {
   auto context = MakeContext(options_.upload_timeout);
   v1::UploadSessionResponse response;
-  auto writer = sessions_->UploadSession(context.get(), &response);
+  auto writer = sessions_->rpc->UploadSession(context.get(), &response);
   v1::UploadSessionRequest request;
   api::ToProto(session.header, request.mutable_header());
   bool open = writer->Write(request);
@@ -88,7 +91,7 @@ core::StatusOr<SessionDetails> ExomapClient::GetSession(const std::string& id, b
   request.set_id(id);
   request.set_include_graph(include_graph);
   v1::GetSessionResponse response;
-  grpc::Status status = sessions_->GetSession(context.get(), request, &response);
+  grpc::Status status = sessions_->rpc->GetSession(context.get(), request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   core::StatusOr<core::SessionSummary> summary = api::FromProto(response.session());
   if (!summary.ok()) return summary.status();
@@ -108,7 +111,7 @@ core::StatusOr<std::vector<core::SessionSummary>> ExomapClient::ListSessions() {
   do {
     auto context = MakeContext(options_.call_timeout);
     v1::ListSessionsResponse response;
-    grpc::Status status = admin_->ListSessions(context.get(), request, &response);
+    grpc::Status status = admin_->rpc->ListSessions(context.get(), request, &response);
     if (!status.ok()) return api::FromGrpcStatus(status);
     for (const v1::SessionSummary& s : response.sessions()) {
       core::StatusOr<core::SessionSummary> summary = api::FromProto(s);
@@ -125,7 +128,7 @@ core::StatusOr<core::SessionSummary> ExomapClient::DeleteSession(const std::stri
   v1::DeleteSessionRequest request;
   request.set_id(id);
   v1::DeleteSessionResponse response;
-  grpc::Status status = admin_->DeleteSession(context.get(), request, &response);
+  grpc::Status status = admin_->rpc->DeleteSession(context.get(), request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   return api::FromProto(response.deleted());
 }
@@ -136,7 +139,7 @@ core::StatusOr<MergeProgress> ExomapClient::WatchSession(
   auto context = MakeContext(timeout);
   v1::WatchSessionRequest request;
   request.set_id(id);
-  auto reader = sessions_->WatchSession(context.get(), request);
+  auto reader = sessions_->rpc->WatchSession(context.get(), request);
   v1::MergeProgress message;
   MergeProgress last;
   while (reader->Read(&message)) {
@@ -154,7 +157,7 @@ core::StatusOr<Trajectory> ExomapClient::GetTrajectory(const std::string& sessio
   v1::GetTrajectoryRequest request;
   request.set_session_id(session_id);
   v1::GetTrajectoryResponse response;
-  grpc::Status status = maps_->GetTrajectory(context.get(), request, &response);
+  grpc::Status status = maps_->rpc->GetTrajectory(context.get(), request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   Trajectory trajectory{response.map_version(), response.disconnected(), {}, {}};
   for (const v1::StampedPose& p : response.poses()) {

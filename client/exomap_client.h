@@ -19,11 +19,13 @@
 #include "core/session/session.h"
 #include "core/store/map_store.h"
 #include "core/store/session_store.h"
-#include "exomap/v1/admin_service.grpc.pb.h"
-#include "exomap/v1/map_service.grpc.pb.h"
-#include "exomap/v1/session_service.grpc.pb.h"
 
 namespace exomap::client {
+
+// The generated stubs, defined in client/stubs.h (not part of the public headers).
+struct SessionStub;
+struct AdminStub;
+struct MapStub;
 
 struct ClientOptions {
   std::chrono::seconds call_timeout{30};     // unary calls
@@ -107,6 +109,7 @@ class ExomapClient {
   explicit ExomapClient(const std::string& address, const ClientOptions& options = {});
   // Creates a client for a connection (TLS and token as it says); lazy as above.
   explicit ExomapClient(const Connection& connection, const ClientOptions& options = {});
+  ~ExomapClient();
 
   // Reads the bundle in `dir` and uploads it, one keyframe in memory at a time, refusing
   // exactly the bundles ReadBundle (`exomap bundle validate`) refuses: the bundle is opened
@@ -169,9 +172,9 @@ class ExomapClient {
 
   ClientOptions options_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::SessionService::Stub> sessions_;
-  std::unique_ptr<v1::AdminService::Stub> admin_;
-  std::unique_ptr<v1::MapService::Stub> maps_;
+  std::unique_ptr<SessionStub> sessions_;
+  std::unique_ptr<AdminStub> admin_;
+  std::unique_ptr<MapStub> maps_;
 };
 
 }  // namespace exomap::client

@@ -2,6 +2,7 @@
 
 
 #include "client/exomap_client.h"
+#include "client/stubs.h"
 #include "api/grpc_status.h"
 #include "api/map_convert.h"
 #include "api/session_convert.h"
@@ -22,7 +23,7 @@ std::vector<Eigen::Vector3f> PointsFromXyz(const google::protobuf::RepeatedField
 core::StatusOr<std::vector<MapVersion>> ExomapClient::ListVersions(int64_t* head) {
   auto context = MakeContext(options_.call_timeout);
   v1::ListVersionsResponse response;
-  grpc::Status status = admin_->ListVersions(context.get(), v1::ListVersionsRequest(), &response);
+  grpc::Status status = admin_->rpc->ListVersions(context.get(), v1::ListVersionsRequest(), &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   if (head) *head = response.head();
   std::vector<MapVersion> versions;
@@ -39,7 +40,7 @@ core::StatusOr<core::RollbackResult> ExomapClient::Rollback(int64_t to_version) 
   v1::RollbackRequest request;
   request.set_to_version(to_version);
   v1::RollbackResponse response;
-  grpc::Status status = admin_->Rollback(context.get(), request, &response);
+  grpc::Status status = admin_->rpc->Rollback(context.get(), request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   core::RollbackResult result{response.previous_head(), response.head(), {}};
   for (const std::string& id : response.rolled_back_sessions()) {
@@ -53,7 +54,7 @@ core::StatusOr<core::SessionSummary> ExomapClient::RemergeSession(const std::str
   v1::RemergeSessionRequest request;
   request.set_id(id);
   v1::RemergeSessionResponse response;
-  grpc::Status status = admin_->RemergeSession(context.get(), request, &response);
+  grpc::Status status = admin_->rpc->RemergeSession(context.get(), request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   return api::FromProto(response.session());
 }
@@ -62,7 +63,7 @@ core::StatusOr<VocabularyRetraining> ExomapClient::RetrainVocabulary() {
   auto context = MakeContext(options_.admin_timeout);
   v1::RetrainVocabularyResponse response;
   grpc::Status status =
-      admin_->RetrainVocabulary(context.get(), v1::RetrainVocabularyRequest(), &response);
+      admin_->rpc->RetrainVocabulary(context.get(), v1::RetrainVocabularyRequest(), &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   return VocabularyRetraining{response.words(), response.training_sessions(),
                               response.keyframes_reindexed(), response.keyframes_indexed(),
@@ -74,7 +75,7 @@ core::StatusOr<MapChanges> ExomapClient::GetChanges(int64_t version) {
   v1::GetChangesRequest request;
   request.set_version(version);
   v1::GetChangesResponse response;
-  grpc::Status status = maps_->GetChanges(context.get(), request, &response);
+  grpc::Status status = maps_->rpc->GetChanges(context.get(), request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   return MapChanges{response.version(), response.resolution(),
                     PointsFromXyz(response.removed_xyz()), PointsFromXyz(response.added_xyz())};
@@ -90,7 +91,7 @@ core::StatusOr<ExportedMap> ExomapClient::ExportMap(MapExportFormat format,
   request.set_version(version);
   ExportedMap result;
   core::Status written = core::WriteFileWhole(file, [&](std::ostream& out) {
-    auto reader = maps_->ExportMap(context.get(), request);
+    auto reader = maps_->rpc->ExportMap(context.get(), request);
     v1::MapChunk chunk;
     while (reader->Read(&chunk)) {
       result.version = chunk.version();

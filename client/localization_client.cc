@@ -7,6 +7,7 @@
 #include "api/session_convert.h"
 #include "client/bundle/bundle.h"
 #include "client/exomap_client.h"
+#include "client/stubs.h"
 
 namespace exomap::client {
 namespace {
@@ -73,7 +74,9 @@ core::Status TrackingStream::Finish() {
 
 LocalizationClient::LocalizationClient(std::shared_ptr<grpc::Channel> channel,
                                        std::chrono::milliseconds timeout)
-    : channel_(std::move(channel)), stub_(v1::MapService::NewStub(channel_)), timeout_(timeout) {}
+    : channel_(std::move(channel)), stub_(std::make_unique<MapStub>(channel_)), timeout_(timeout) {}
+
+LocalizationClient::~LocalizationClient() = default;
 
 core::StatusOr<LocalizeAnswer> LocalizationClient::Localize(
     const std::vector<LocalizeKeyframe>& keyframes, const core::CameraCalibration& camera) {
@@ -83,7 +86,7 @@ core::StatusOr<LocalizeAnswer> LocalizationClient::Localize(
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + timeout_);
   v1::LocalizeResponse response;
-  grpc::Status status = stub_->Localize(&context, request, &response);
+  grpc::Status status = stub_->rpc->Localize(&context, request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   return AnswerOf(response);
 }
@@ -92,7 +95,7 @@ std::unique_ptr<TrackingStream> LocalizationClient::Track(const core::CameraCali
   std::unique_ptr<TrackingStream> stream(new TrackingStream());
   stream->context_ = std::make_unique<grpc::ClientContext>();
   stream->camera_ = camera;
-  stream->stream_ = stub_->TrackSession(stream->context_.get());
+  stream->stream_ = stub_->rpc->TrackSession(stream->context_.get());
   return stream;
 }
 

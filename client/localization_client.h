@@ -19,9 +19,15 @@
 #include "core/common/status.h"
 #include "core/localization/localizer.h"
 #include "core/session/session.h"
-#include "exomap/v1/map_service.grpc.pb.h"
+
+namespace exomap::v1 {
+class TrackSessionRequest;
+class TrackSessionResponse;
+}  // namespace exomap::v1
 
 namespace exomap::client {
+
+struct MapStub;  // the generated stub, defined in client/stubs.h
 
 using api::LocalizeKeyframe;  // one query keyframe (api/localize_query.h)
 
@@ -65,6 +71,7 @@ class LocalizationClient {
   // A client on an existing channel (e.g. ExomapClient::channel()).
   explicit LocalizationClient(std::shared_ptr<grpc::Channel> channel,
                               std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  ~LocalizationClient();
 
   // Localizes the keyframes (oldest first; the answer's pose is the last one's) taken with
   // `camera`. NOT_LOCALIZED is an ok answer; errors are the server's.
@@ -76,7 +83,7 @@ class LocalizationClient {
 
  private:
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::MapService::Stub> stub_;
+  std::unique_ptr<MapStub> stub_;
   std::chrono::milliseconds timeout_;
 };
 

@@ -6,6 +6,7 @@
 #include "api/grpc_status.h"
 #include "api/navigation_convert.h"
 #include "client/exomap_client.h"
+#include "client/stubs.h"
 
 namespace exomap::client {
 namespace {
@@ -44,13 +45,15 @@ NavigationClient::NavigationClient(const Connection& connection, const Navigatio
 
 NavigationClient::NavigationClient(std::shared_ptr<grpc::Channel> channel,
                                    const NavigationOptions& options)
-    : options_(options), channel_(std::move(channel)), stub_(v1::MapService::NewStub(channel_)) {}
+    : options_(options), channel_(std::move(channel)), stub_(std::make_unique<MapStub>(channel_)) {}
+
+NavigationClient::~NavigationClient() = default;
 
 core::StatusOr<PlanResult> NavigationClient::CallPlan(const v1::PlanPathRequest& request) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + options_.plan_timeout);
   v1::PlanPathResponse response;
-  grpc::Status status = stub_->PlanPath(&context, request, &response);
+  grpc::Status status = stub_->rpc->PlanPath(&context, request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   return api::FromProto(response);
 }
@@ -84,7 +87,7 @@ core::StatusOr<ElevationResult> NavigationClient::GetElevationMap(
   if (region) *request.mutable_region() = api::ToRegionProto(region->first, region->second);
   request.set_version(version);
   v1::GetElevationMapResponse response;
-  grpc::Status status = stub_->GetElevationMap(&context, request, &response);
+  grpc::Status status = stub_->rpc->GetElevationMap(&context, request, &response);
   if (!status.ok()) return api::FromGrpcStatus(status);
   core::StatusOr<core::terrain::ElevationMap> map = api::FromProto(response);
   if (!map.ok()) return map.status();
@@ -98,7 +101,7 @@ core::Status NavigationClient::WatchMap(int64_t after_sequence,
   if (canceller) canceller->Attach(&context);
   v1::WatchMapRequest request;
   request.set_after_sequence(after_sequence);
-  auto reader = stub_->WatchMap(&context, request);
+  auto reader = stub_->rpc->WatchMap(&context, request);
   v1::MapEvent message;
   bool stopped_by_callback = false;
   while (reader->Read(&message)) {

@@ -21,9 +21,14 @@
 #include "core/common/status.h"
 #include "core/planning/roadmap.h"
 #include "core/terrain/elevation_map.h"
-#include "exomap/v1/map_service.grpc.pb.h"
+
+namespace exomap::v1 {
+class PlanPathRequest;
+}  // namespace exomap::v1
 
 namespace exomap::client {
+
+struct MapStub;  // the generated stub, defined in client/stubs.h
 
 // Why a plan has, or has no, path (exomap.v1.PlanStatus): core's planner status.
 using PlanStatus = core::planning::PlanStatus;
@@ -87,6 +92,7 @@ class NavigationClient {
   // A client on an existing channel (e.g. ExomapClient::channel()).
   explicit NavigationClient(std::shared_ptr<grpc::Channel> channel,
                             const NavigationOptions& options = {});
+  ~NavigationClient();
 
   // A path from start to goal on the head version, or the status saying why there is none.
   core::StatusOr<PlanResult> Plan(const Eigen::Vector2d& start, const Eigen::Vector2d& goal);
@@ -111,7 +117,7 @@ class NavigationClient {
 
   NavigationOptions options_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::unique_ptr<v1::MapService::Stub> stub_;
+  std::unique_ptr<MapStub> stub_;
 };
 
 // Keeps a goal and re-plans on every map event: what a controller runs on a thread of its

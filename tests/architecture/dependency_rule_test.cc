@@ -68,6 +68,9 @@ const std::regex kServerInclude(R"("server/)");
 // What api/ may not include: the daemon's or the client library's code.
 const std::regex kServerOrClientInclude(R"("(server|client)/)");
 
+// A generated message or stub header.
+const std::regex kGeneratedInclude(R"(\.pb\.h)");
+
 // Writes `text` as a source file `relative` under `root`.
 void WriteSource(const fs::path& root, const std::string& relative, const std::string& text) {
   fs::create_directories((root / relative).parent_path());
@@ -105,9 +108,26 @@ TEST(DependencyRuleTest, TheClientRuleDetectsAViolation) {
   WriteSource(tree.path(), "client/bad.cc", "#include \"server/merge_queue.h\"\n");
   EXPECT_THAT(ForbiddenIncludesUnder(tree.path(), kServerInclude),
               ::testing::ElementsAre(::testing::HasSubstr("bad.cc:1:")));
+  WriteSource(tree.path(), "client/generated.h", "#include \"exomap/v1/map_service.grpc.pb.h\"\n");
+  EXPECT_THAT(ForbiddenIncludesUnder(tree.path(), kGeneratedInclude),
+              ::testing::ElementsAre(::testing::HasSubstr("generated.h:1:")));
   WriteSource(tree.path(), "client/bad.cc", "#include \"client/exomap_client.h\"\n");
   EXPECT_THAT(ForbiddenIncludesUnder(tree.path(), kServerOrClientInclude),
               ::testing::ElementsAre(::testing::HasSubstr("bad.cc:1:")));
+}
+
+TEST(DependencyRuleTest, PublicClientHeadersIncludeNoGeneratedHeaders) {
+  // client/*.h is what applications include; client/stubs.h is the library's own.
+  std::vector<std::string> hits;
+  for (const auto& entry : fs::directory_iterator(fs::path(EXOMAP_SOURCE_DIR) / "client")) {
+    if (entry.path().extension() != ".h" || entry.path().filename() == "stubs.h") continue;
+    exomap::testing::TempDir one;
+    fs::copy_file(entry.path(), one.path() / entry.path().filename());
+    for (std::string& hit : ForbiddenIncludesUnder(one.path(), kGeneratedInclude)) {
+      hits.push_back(entry.path().filename().string() + " " + hit);
+    }
+  }
+  EXPECT_THAT(hits, ::testing::IsEmpty());
 }
 
 TEST(DependencyRuleTest, OnlyApiConvertsProtos) {

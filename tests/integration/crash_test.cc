@@ -17,6 +17,7 @@
 #include "api/session_convert.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/exomap_client.h"
+#include "exomap/v1/session_service.grpc.pb.h"
 #include "storage/sqlite_store.h"
 #include "tests/integration/daemon_process.h"
 

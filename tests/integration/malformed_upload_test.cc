@@ -14,6 +14,7 @@
 #include "api/session_convert.h"
 #include "client/bundle/synthetic_bundle.h"
 #include "client/exomap_client.h"
+#include "exomap/v1/session_service.grpc.pb.h"
 #include "tests/integration/daemon_process.h"
 
 namespace exomap::testing {

@@ -15,6 +15,7 @@
 
 #include "client/exomap_client.h"
 #include "core/io/ply.h"
+#include "exomap/v1/map_service.grpc.pb.h"
 #include "tests/integration/daemon_process.h"
 #include "tests/integration/seeded_store.h"
 
