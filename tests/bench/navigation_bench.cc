@@ -31,7 +31,7 @@ struct LoopbackServer {
 
   LoopbackServer() {
     ctx.map_view = &view;
-    view.Publish(Floor(), MapEvent{0, 1, "merged", "", {}});
+    view.Publish(Floor(), MapEvent{0, 1, core::merge::MapEventKind::kMerged, "", {}});
     service = std::make_unique<MapServiceImpl>(ctx);
     grpc::ServerBuilder builder;
     int port = 0;
