@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <utility>
 #include <vector>
@@ -52,53 +53,56 @@ core::Status ReadLimits(const YAML::Node& node, core::UploadLimits* limits) {
   return core::Status::Ok();
 }
 
-// Reads the keys of a nested mapping `section` (e.g. tls) into strings.
-core::Status ReadPaths(const YAML::Node& node, const std::string& section,
-                       const std::vector<std::pair<std::string, std::string*>>& keys) {
+// A key of a section that holds a number, and how it is stored.
+struct NumberKey {
+  std::string key;
+  std::function<core::Status(const YAML::Node&, const std::string& full_key)> read;
+};
+
+template <typename T>
+NumberKey Number(std::string key, T* value) {
+  return {std::move(key),
+          [value](const YAML::Node& node, const std::string& full) {
+            return ReadScalar(node, full, value);
+          }};
+}
+
+// Reads a mapping section of file paths (none may be empty) and numbers; any other key is
+// an error naming it as section.key.
+core::Status ReadSection(const YAML::Node& node, const std::string& section,
+                         const std::vector<std::pair<std::string, std::string*>>& paths,
+                         const std::vector<NumberKey>& numbers = {}) {
   if (!node.IsMap()) return core::InvalidArgument("key '" + section + "' must be a mapping");
   for (const auto& item : node) {
     const std::string key = item.first.as<std::string>();
     const std::string full = section + "." + key;
-    auto it = std::find_if(keys.begin(), keys.end(), [&](const auto& k) { return k.first == key; });
-    if (it == keys.end()) return core::InvalidArgument("unknown key '" + full + "'");
-    EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, it->second));
-    if (it->second->empty()) return core::InvalidArgument("key '" + full + "' is empty");
+    auto path =
+        std::find_if(paths.begin(), paths.end(), [&](const auto& k) { return k.first == key; });
+    auto number = std::find_if(numbers.begin(), numbers.end(),
+                               [&](const NumberKey& k) { return k.key == key; });
+    if (path != paths.end()) {
+      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, full, path->second));
+      if (path->second->empty()) return core::InvalidArgument("key '" + full + "' is empty");
+    } else if (number != numbers.end()) {
+      EXOMAP_RETURN_IF_ERROR(number->read(item.second, full));
+    } else {
+      return core::InvalidArgument("unknown key '" + full + "'");
+    }
   }
   return core::Status::Ok();
 }
 
 core::Status ReadTls(const YAML::Node& node, TlsConfig* tls) {
-  if (!node.IsMap()) return core::InvalidArgument("key 'tls' must be a mapping");
-  YAML::Node paths;  // the path keys, read as ReadPaths reads them
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (key == "reload_seconds") {
-      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, "tls." + key, &tls->reload_seconds));
-    } else {
-      paths[key] = item.second;
-    }
-  }
-  if (paths.size() == 0) return core::Status::Ok();
-  return ReadPaths(paths, "tls",
-                   {{"cert", &tls->cert}, {"key", &tls->key}, {"client_ca", &tls->client_ca}});
+  return ReadSection(node, "tls",
+                     {{"cert", &tls->cert}, {"key", &tls->key}, {"client_ca", &tls->client_ca}},
+                     {Number("reload_seconds", &tls->reload_seconds)});
 }
 
 core::Status ReadAuth(const YAML::Node& node, AuthConfig* auth) {
-  if (!node.IsMap()) return core::InvalidArgument("key 'auth' must be a mapping");
-  YAML::Node paths;  // the path keys, read as ReadPaths reads them
-  for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
-    if (key == "audit_log_max_bytes") {
-      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, "auth." + key, &auth->audit_log_max_bytes));
-    } else if (key == "audit_log_keep") {
-      EXOMAP_RETURN_IF_ERROR(ReadScalar(item.second, "auth." + key, &auth->audit_log_keep));
-    } else {
-      paths[key] = item.second;
-    }
-  }
-  if (paths.size() == 0) return core::Status::Ok();
-  return ReadPaths(paths, "auth",
-                   {{"tokens_file", &auth->tokens_file}, {"audit_log", &auth->audit_log}});
+  return ReadSection(node, "auth",
+                     {{"tokens_file", &auth->tokens_file}, {"audit_log", &auth->audit_log}},
+                     {Number("audit_log_max_bytes", &auth->audit_log_max_bytes),
+                      Number("audit_log_keep", &auth->audit_log_keep)});
 }
 
 core::Status ReadCalls(const YAML::Node& node, CallsConfig* calls) {
