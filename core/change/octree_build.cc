@@ -96,20 +96,27 @@ StatusOr<std::unique_ptr<octomap::OcTree>> BuildSessionOctree(const std::vector<
   tree->setProbMiss(options.prob_miss);
   tree->setClampingThresMin(options.clamping_min);
   tree->setClampingThresMax(options.clamping_max);
-  // The rays of the next batch of scans are traced while this batch updates the tree, in
-  // scan order, so the tree is the one inserting the scans one by one gives.
-  const size_t batch = static_cast<size_t>(4 * WorkerCount(workers));
+  // With several workers, the rays of the next batch of scans are traced while this batch
+  // updates the tree. Scans update the tree in their order either way, so the tree is the
+  // one inserting them one by one gives.
+  const int threads = WorkerCount(workers);
+  const size_t batch = static_cast<size_t>(4 * threads);
   auto compute = [&](size_t begin) {
     return ComputeScanUpdates(scans, begin, std::min(begin + batch, scans.size()),
-                              options.resolution, options.max_range, workers);
+                              options.resolution, options.max_range, threads);
   };
   std::vector<ScanUpdate> current = compute(0);
   for (size_t begin = 0; begin < scans.size(); begin += batch) {
-    std::future<std::vector<ScanUpdate>> next;
     const size_t next_begin = begin + batch;
-    if (next_begin < scans.size()) next = std::async(std::launch::async, compute, next_begin);
+    const bool more = next_begin < scans.size();
+    std::future<std::vector<ScanUpdate>> next;
+    if (more && threads > 1) next = std::async(std::launch::async, compute, next_begin);
     for (const ScanUpdate& update : current) ApplyScanUpdate(update, *tree);
-    current = next.valid() ? next.get() : std::vector<ScanUpdate>{};
+    if (next.valid()) {
+      current = next.get();
+    } else {
+      current = more ? compute(next_begin) : std::vector<ScanUpdate>{};
+    }
   }
   tree->updateInnerOccupancy();
   tree->prune();
