@@ -63,8 +63,15 @@ add_subdirectory(import)
 # gets it as the compile definition EXOMAP_DATA_DIR (absolute and normalised: CMake makes a
 # relative -D value absolute from the working directory, any other relative value is taken
 # from the source tree), exomap-sim as the default of --data, and deploy/test.sh reads it
-# from build/tests/data_dir.txt.
-set(EXOMAP_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH
+# from build/tests/data_dir.txt. Default: $EXOMAP_DATA_DIR when set at the first configure,
+# else data/ in the source tree (ignored by git; absent in a fresh clone, so the data tests
+# skip, naming what is missing).
+if(DEFINED ENV{EXOMAP_DATA_DIR} AND NOT "$ENV{EXOMAP_DATA_DIR}" STREQUAL "")
+  set(exomap_default_data_dir "$ENV{EXOMAP_DATA_DIR}")
+else()
+  set(exomap_default_data_dir "${CMAKE_SOURCE_DIR}/data")
+endif()
+set(EXOMAP_DATA_DIR "${exomap_default_data_dir}" CACHE PATH
   "Folder of the real recordings the data tests and benchmarks read (docs/benchmarks.md)")
 get_filename_component(EXOMAP_DATA_DIR_ABS "${EXOMAP_DATA_DIR}" ABSOLUTE
   BASE_DIR "${CMAKE_SOURCE_DIR}")
