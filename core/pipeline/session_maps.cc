@@ -35,7 +35,8 @@ const SessionSubmap* SessionMaps::Cached(const std::string& session_id,
 StatusOr<std::shared_ptr<const octomap::OcTree>> SessionMaps::At(
     SessionStore& store, const std::string& session_id, const std::map<int64_t, Pose>& poses) {
   if (const SessionSubmap* cached = Cached(session_id, poses)) return cached->tree;
-  StatusOr<SessionSubmap> placed = Place(store, session_id, poses, /*workers=*/1, &counters_);
+  StatusOr<SessionSubmap> placed = Place(store, session_id, poses, /*workers=*/1,
+                                         KnownToBeCastAgain(session_id, poses), &counters_);
   if (!placed.ok()) return placed.status();
   std::shared_ptr<const octomap::OcTree> tree = placed->tree;
   Remember(session_id, std::move(placed).value());
@@ -56,10 +57,14 @@ StatusOr<SessionMaps::Placed> SessionMaps::PlaceAll(SessionStore& store,
   }
   std::vector<std::optional<SessionSubmap>> placed(missing.size());
   std::vector<SessionMapCounters> counters(missing.size());
+  std::vector<bool> cast_again(missing.size());
+  for (size_t i = 0; i < missing.size(); ++i) {
+    cast_again[i] = KnownToBeCastAgain(missing[i]->id, missing[i]->poses);
+  }
   const int workers_each = missing.size() == 1 ? workers : 1;
   EXOMAP_RETURN_IF_ERROR(ParallelFor(missing.size(), workers, [&](size_t i) {
     StatusOr<SessionSubmap> submap =
-        Place(store, missing[i]->id, missing[i]->poses, workers_each, &counters[i]);
+        Place(store, missing[i]->id, missing[i]->poses, workers_each, cast_again[i], &counters[i]);
     if (!submap.ok()) return submap.status();
     placed[i] = std::move(submap).value();
     return Status::Ok();
@@ -72,10 +77,19 @@ StatusOr<SessionMaps::Placed> SessionMaps::PlaceAll(SessionStore& store,
   return trees;
 }
 
+bool SessionMaps::KnownToBeCastAgain(const std::string& session_id,
+                                     const std::map<int64_t, Pose>& poses) const {
+  if (options_.moved != MovedSessionMaps::kCast) return false;
+  auto cached = cache_.find(session_id);
+  return cached != cache_.end() && cached->second.placed.poses != poses;
+}
+
 StatusOr<SessionSubmap> SessionMaps::Place(SessionStore& store, const std::string& session_id,
                                            const std::map<int64_t, Pose>& poses, int workers,
-                                           SessionMapCounters* counters) const {
-  if (options_.always_cast_rays) return BuildAndStore(store, session_id, poses, workers, counters);
+                                           bool cast_again, SessionMapCounters* counters) const {
+  if (options_.always_cast_rays || cast_again) {
+    return BuildAndStore(store, session_id, poses, workers, counters);
+  }
   StatusOr<SessionSubmap> stored = StoredOrBuilt(store, session_id, poses, workers, counters);
   if (!stored.ok()) return stored.status();
   if (stored->poses == poses) return stored;

@@ -98,10 +98,15 @@ class SessionMaps {
   const SessionSubmap* Cached(const std::string& session_id, const std::map<int64_t, Pose>& poses);
   // The session's octree at `poses`, from its stored submap or its rays; touches no cache,
   // so several may run at once.
-  // Rays are cast on up to `workers` threads.
+  // Whether the session's stored submap is known, without reading it, to be at other poses
+  // than `poses` and to need casting again: with MovedSessionMaps::kCast every cached octree
+  // is the stored submap, so a cached one at other poses means the stored one is too.
+  bool KnownToBeCastAgain(const std::string& session_id,
+                          const std::map<int64_t, Pose>& poses) const;
+  // Rays are cast on up to `workers` threads; `cast_again` skips reading the stored submap.
   StatusOr<SessionSubmap> Place(SessionStore& store, const std::string& session_id,
                                 const std::map<int64_t, Pose>& poses, int workers,
-                                SessionMapCounters* counters) const;
+                                bool cast_again, SessionMapCounters* counters) const;
   // The stored submap, or one built from the rays at `poses` and stored.
   StatusOr<SessionSubmap> StoredOrBuilt(SessionStore& store, const std::string& session_id,
                                         const std::map<int64_t, Pose>& poses, int workers,
